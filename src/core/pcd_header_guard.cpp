@@ -1,6 +1,7 @@
 #include "pcd_header_guard.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -19,10 +20,17 @@ constexpr std::uint64_t kMaxPointStep = 1 << 24;    // bytes per point
 // binary_compressed uses LZF, which cannot expand data more than ~88:1.
 constexpr std::uint64_t kMaxCompressionRatio = 128;
 
+// PCL's readHeader trims each line (boost::trim, i.e. std::isspace) and splits it at
+// spaces, tabs and carriage returns; the guard must see the same tokens PCL does.
 std::vector<std::string> tokens(const std::string& line) {
+  auto space = [](char ch) { return std::isspace(static_cast<unsigned char>(ch)) != 0; };
+  std::size_t begin = 0, end = line.size();
+  while (begin < end && space(line[begin])) ++begin;
+  while (end > begin && space(line[end - 1])) --end;
   std::vector<std::string> out;
   std::string cur;
-  for (char ch : line) {
+  for (std::size_t i = begin; i < end; ++i) {
+    const char ch = line[i];
     if (ch == ' ' || ch == '\t' || ch == '\r') {
       if (!cur.empty()) out.push_back(cur);
       cur.clear();
@@ -32,6 +40,24 @@ std::vector<std::string> tokens(const std::string& line) {
   }
   if (!cur.empty()) out.push_back(cur);
   return out;
+}
+
+// The header entries in the order the PCD format prescribes; PCL matches them by prefix.
+enum class Entry { Version, Fields, Size, Type, Count, Width, Height, Viewpoint, Points, Data, Other };
+
+Entry entryOf(const std::string& key) {
+  auto is = [&](const char* prefix) { return key.rfind(prefix, 0) == 0; };
+  if (is("VERSION")) return Entry::Version;
+  if (is("FIELDS") || is("COLUMNS")) return Entry::Fields;
+  if (is("SIZE")) return Entry::Size;
+  if (is("TYPE")) return Entry::Type;
+  if (is("COUNT")) return Entry::Count;
+  if (is("WIDTH")) return Entry::Width;
+  if (is("HEIGHT")) return Entry::Height;
+  if (is("VIEWPOINT")) return Entry::Viewpoint;
+  if (is("POINTS")) return Entry::Points;
+  if (is("DATA")) return Entry::Data;
+  return Entry::Other;
 }
 
 bool parseUnsigned(const std::string& s, std::uint64_t max, std::uint64_t& value) {
@@ -58,56 +84,91 @@ void checkPcdHeader(const std::string& path, const ScanLimits& limits) {
   auto bad = [&](const std::string& what) { return fileError(path, "bad PCD header: " + what); };
   std::vector<std::uint64_t> sizes, counts;
   std::size_t fields = 0;
-  bool have_fields = false, have_width = false, have_height = false, have_points = false;
+  bool have_fields = false, have_width = false, have_points = false;
   std::uint64_t width = 0, height = 1, points = 0;
   std::string data_kind;
   std::uint64_t data_offset = 0;
+  // PCL's readHeader applies every entry as it comes and keeps reading entries after DATA,
+  // up to the first line that is none (a comment or an empty line does not stop it). A SIZE
+  // after TYPE shrinks the records but keeps 8-byte types, a second FIELDS resets the
+  // fields but not their sizes, a COUNT after POINTS grows the records past the buffer that
+  // POINTS sized, and its ascii reader then writes past that buffer (found by
+  // fuzz/fuzz_read_pcd under valgrind). So the guard reads the lines exactly as PCL does and
+  // accepts each entry at most once, in the format's order, and none after DATA.
+  Entry last = Entry::Version;
+  bool seen_any = false, seen_size = false, seen_type = false, after_data = false;
+  std::uint64_t pos = 0;
+  std::size_t line_no = 0;
   std::string line;
   while (std::getline(in, line)) {
-    if (static_cast<std::uint64_t>(in.tellg()) > kMaxHeaderBytes) throw bad("no DATA line in the first 1 MiB");
+    pos = std::min<std::uint64_t>(pos + line.size() + 1, file_size);
+    ++line_no;
+    const std::string where = "line " + std::to_string(line_no) + ": ";
+    if (!after_data && pos > kMaxHeaderBytes) throw bad("no DATA line in the first 1 MiB");
+    if (line.empty()) continue;  // PCL skips empty lines, but not blank ones
     const auto t = tokens(line);
-    if (t.empty() || startsWith(t[0], "#") || startsWith(t[0], "VERSION")) continue;
+    if (!t.empty() && startsWith(t[0], "#")) continue;
+    const Entry entry = t.empty() ? Entry::Other : entryOf(t[0]);
+    if (entry == Entry::Other) {
+      if (after_data) break;  // the data: PCL's header ends here too
+      throw bad(where + "not a header entry before DATA (PCL would stop reading the header here)");
+    }
     const std::string& key = t[0];
+    if (after_data) throw bad(where + "'" + key + "' after DATA (PCL would apply it to the data)");
+    if (seen_any && entry <= last) throw bad(where + "'" + key + "' is repeated or out of order");
+    last = entry;
+    seen_any = true;
     const std::size_t n = t.size() - 1;
-    if (startsWith(key, "FIELDS") || startsWith(key, "COLUMNS")) {
+    if (entry == Entry::Version || entry == Entry::Viewpoint) continue;
+    if (entry == Entry::Fields) {
       fields = n;
       have_fields = true;
       sizes.assign(fields, 4);
       counts.assign(fields, 1);
-    } else if (startsWith(key, "SIZE") || startsWith(key, "TYPE") || startsWith(key, "COUNT")) {
+    } else if (entry == Entry::Size || entry == Entry::Type || entry == Entry::Count) {
       if (!have_fields) throw bad(key + " before FIELDS");
       if (n != fields) throw bad(key + " has " + std::to_string(n) + " entries for " + std::to_string(fields) + " fields");
+      if (entry == Entry::Type && !seen_size) throw bad("TYPE without SIZE");
+      if (entry == Entry::Count && !seen_type) throw bad("COUNT before SIZE and TYPE");
       for (std::size_t i = 0; i < n; ++i) {
         std::uint64_t v = 0;
-        if (startsWith(key, "SIZE")) {
+        if (entry == Entry::Size) {
           if (!parseUnsigned(t[i + 1], 8, v) || (v != 1 && v != 2 && v != 4 && v != 8))
             throw bad("field size '" + t[i + 1] + "' (expected 1, 2, 4 or 8)");
           sizes[i] = v;
-        } else if (startsWith(key, "TYPE")) {
-          if (t[i + 1] != "F" && t[i + 1] != "I" && t[i + 1] != "U")
-            throw bad("field type '" + t[i + 1] + "' (expected F, I or U)");
+        } else if (entry == Entry::Type) {
+          const std::string& type = t[i + 1];
+          if (type != "F" && type != "I" && type != "U")
+            throw bad("field type '" + type + "' (expected F, I or U)");
+          if (type == "F" && sizes[i] != 4 && sizes[i] != 8)
+            throw bad("field type F of size " + std::to_string(sizes[i]) + " (expected 4 or 8)");
         } else {
           if (!parseUnsigned(t[i + 1], kMaxFieldCount, v) || v == 0)
             throw bad("field count '" + t[i + 1] + "' (expected 1.." + std::to_string(kMaxFieldCount) + ")");
           counts[i] = v;
         }
       }
-    } else if (startsWith(key, "WIDTH") || startsWith(key, "HEIGHT") || startsWith(key, "POINTS")) {
+      if (entry == Entry::Size) seen_size = true;
+      if (entry == Entry::Type) seen_type = true;
+    } else {
+      // Without a TYPE line PCL keeps FLOAT32 for every field whatever SIZE said.
+      if (seen_size && !seen_type) throw bad("SIZE without TYPE");
+      if (entry == Entry::Data) {
+        if (n < 1) throw bad("DATA without an encoding");
+        data_kind = t[1];
+        data_offset = pos;
+        after_data = true;
+        continue;
+      }
       std::uint64_t v = 0;
       if (n < 1 || !parseUnsigned(t[1], 0xFFFFFFFFull, v)) throw bad(key + " is not a 32-bit count");
-      if (startsWith(key, "WIDTH")) width = v, have_width = true;
-      else if (startsWith(key, "HEIGHT")) height = v, have_height = true;
+      if (entry == Entry::Width) width = v, have_width = true;
+      else if (entry == Entry::Height) height = v;
       else points = v, have_points = true;
-    } else if (startsWith(key, "DATA")) {
-      if (n < 1) throw bad("DATA without an encoding");
-      data_kind = t[1];
-      data_offset = static_cast<std::uint64_t>(in.tellg());
-      break;
     }
   }
   if (data_kind.empty()) throw bad("no DATA line");
   if (!have_fields) throw bad("no FIELDS line");
-  (void)have_height;
   // The most points PCL may size its buffer for: POINTS, or WIDTH x HEIGHT.
   std::uint64_t declared = have_points ? points : 0;
   if (have_width && width * height > declared) declared = width * height;

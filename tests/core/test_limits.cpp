@@ -122,6 +122,44 @@ TEST(PcdHeaderGuard, RejectsHeadersThatWouldMakePclAllocateGigabytes) {
   EXPECT_FLOAT_EQ(cloud[1].y, 5.0f);
 }
 
+TEST(PcdHeaderGuard, RejectsHeadersWhoseEntriesMakePclWritePastItsBuffer) {
+  // PCL applies header entries in file order and sizes the records from the last SIZE
+  // but the value types from TYPE; valgrind showed its ascii reader writing past the
+  // buffer for each of these (the fuzzer's heap corruption in fuzz_read_pcd).
+  ScratchDir dir;
+  Cloud cloud;
+  const std::string body = "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3 4\n1 2 3 4\n";
+  const struct {
+    const char* name;
+    std::string header;
+    const char* message;
+  } cases[] = {
+      {"size_after_type.pcd", "FIELDS x y z intensity\nSIZE 8 8 8 8\nTYPE F F F F\nSIZE 1 1 1 1\n", "'SIZE' is repeated or out of order"},
+      {"fields_twice.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nFIELDS x y z intensity\nCOUNT 1 1 1 1\n", "'FIELDS' is repeated or out of order"},
+      {"size_no_type.pcd", "FIELDS x y z intensity\nSIZE 1 1 1 1\n", "SIZE without TYPE"},
+      {"float_of_one_byte.pcd", "FIELDS x y z intensity\nSIZE 1 4 4 4\nTYPE F F F F\n", "field type F of size 1"},
+      {"count_before_type.pcd", "FIELDS x y z intensity\nSIZE 4 4 4 4\nCOUNT 1 1 1 1\nTYPE F F F F\n", "COUNT before SIZE and TYPE"},
+      // PCL keeps reading entries after DATA: this COUNT doubles the records after POINTS
+      // sized the buffer.
+      {"count_after_data.pcd", "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nCOUNT 2 2 2 2\n", "line 9: 'COUNT' after DATA"},
+      // PCL stops reading the header at the first line that is not an entry.
+      {"junk_line.pcd", "FIELDS x y z intensity\njunk\n", "line 3: not a header entry"},
+      {"blank_line.pcd", "FIELDS x y z intensity\n  \t\n", "line 3: not a header entry"},
+  };
+  for (const auto& c : cases) {
+    writeText(dir.file(c.name), "VERSION 0.7\n" + c.header + body);
+    const std::string msg = errorOf([&] { readPcd(dir.file(c.name), cloud); });
+    EXPECT_NE(msg.find(c.message), std::string::npos) << c.name << ": " << msg;
+    EXPECT_NE(msg.find(c.name), std::string::npos) << msg;
+  }
+  // The same entries once each and in order read, also with a leading vertical tab that
+  // PCL trims (the guard must parse the same tokens PCL does).
+  writeText(dir.file("ok.pcd"), "VERSION 0.7\n\vFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n" + body);
+  readPcd(dir.file("ok.pcd"), cloud);
+  EXPECT_EQ(cloud.size(), 2u);
+  EXPECT_FLOAT_EQ(cloud[1].intensity, 4.0f);
+}
+
 TEST(PcdHeaderGuard, EverySeedOfThePcdFuzzerReads) {
   // The seed corpus (ascii, binary, binary_compressed, organised, Ouster-like uint16
   // reflectivity with double xyz) must stay valid input, or the fuzzer starts blind.
@@ -134,4 +172,18 @@ TEST(PcdHeaderGuard, EverySeedOfThePcdFuzzerReads) {
     ++n;
   }
   EXPECT_GE(n, 4);
+}
+
+TEST(PcdHeaderGuard, EveryFuzzerRegressionIsRefusedNamingTheFile) {
+  // Inputs that once made PCL's reader write past its buffer (fuzz/regressions): each must
+  // now be refused before PCL reads its data.
+  const std::filesystem::path dir = std::filesystem::path(PCL_SMAC_SOURCE_DIR) / "fuzz/regressions/fuzz_read_pcd";
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    Cloud cloud;
+    const std::string msg = errorOf([&] { readPcd(entry.path().string(), cloud); });
+    EXPECT_NE(msg.find(entry.path().string()), std::string::npos) << entry.path() << ": '" << msg << "'";
+    ++n;
+  }
+  EXPECT_GE(n, 6);
 }
