@@ -18,6 +18,9 @@ option(PCL_SMAC_BUILD_TOOLS "Build the command-line tools and examples" ON)
 option(PCL_SMAC_BUILD_BENCHMARKS "Build the benchmark tools" ON)
 option(PCL_SMAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PCL_SMAC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; implies PCL_SMAC_SANITIZE)" OFF)
+option(PCL_SMAC_FUZZ_WITH_SANITIZERS
+       "Fuzzers with ASan + UBSan; OFF builds them plain, to run under valgrind, which also sees the writes of uninstrumented libraries such as PCL"
+       ON)
 
 include(GNUInstallDirs)
 include(PclSmacWarnings)
@@ -32,7 +35,12 @@ find_package(Torch REQUIRED)
 find_package(Threads REQUIRED)
 
 if(PCL_SMAC_BUILD_FUZZERS)
-  set(PCL_SMAC_SANITIZE ON)
+  if(PCL_SMAC_FUZZ_WITH_SANITIZERS)
+    set(PCL_SMAC_SANITIZE ON)
+  else()
+    # valgrind (Debian 12's 3.19) cannot read clang's default DWARF 5.
+    add_compile_options(-gdwarf-4)
+  endif()
   # Coverage instrumentation for the library code the fuzz targets reach.
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()

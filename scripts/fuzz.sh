@@ -5,8 +5,12 @@
 # Any crash, leak, timeout, out-of-memory or sanitizer report fails the script; the input
 # that caused it is kept in build-fuzz/artifacts/.
 #
-# Usage: scripts/fuzz.sh [--runs N | --seconds S] [--build-dir DIR] [--no-build] [target ...]
+# Usage: scripts/fuzz.sh [--runs N | --seconds S] [--valgrind] [--build-dir DIR] [--no-build] [target ...]
 #   default: --runs 1000000 for every target, run one after the other under nice -n 19.
+#   --valgrind: build the targets without sanitizers (build-fuzz-valgrind) and run them under
+#   valgrind's memcheck, which also sees out-of-bounds writes inside uninstrumented
+#   libraries (PCL, yaml-cpp, LibTorch) that ASan cannot; ~20x slower. The input of a
+#   report is the target's scratch file, copied to artifacts/<target>-valgrind-input.
 #   fuzz/<target>.options holds extra libFuzzer flags for a target (one per line), and
 #   fuzz/<target>.dict a dictionary.
 # Example (CI): scripts/fuzz.sh --seconds 30
@@ -16,21 +20,32 @@ build="$here/build-fuzz"
 limit=(-runs=1000000)
 targets=()
 no_build=0
+valgrind=0
+build_set=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) limit=(-runs="$2"); shift 2 ;;
     --seconds) limit=(-max_total_time="$2"); shift 2 ;;
-    --build-dir) build="$2"; shift 2 ;;
+    --build-dir) build="$2"; build_set=1; shift 2 ;;
     --no-build) no_build=1; shift ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    --valgrind) valgrind=1; shift ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
+runner=()
+sanitizers=ON
+if [ $valgrind -eq 1 ]; then
+  command -v valgrind >/dev/null || { echo "fuzz.sh: valgrind not found (apt-get install valgrind)" >&2; exit 1; }
+  [ $build_set -eq 0 ] && build="$here/build-fuzz-valgrind"
+  runner=(valgrind -q --error-exitcode=99 --exit-on-first-error=yes)
+  sanitizers=OFF
+fi
 
 if [ $no_build -eq 0 ]; then
   cmake -S "$here" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPCL_SMAC_BUILD_FUZZERS=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPCL_SMAC_BUILD_FUZZERS=ON -DPCL_SMAC_FUZZ_WITH_SANITIZERS=$sanitizers \
     -DPCL_SMAC_BUILD_TESTS=OFF -DPCL_SMAC_BUILD_TOOLS=OFF >/dev/null
   nice -n 19 cmake --build "$build" --target pcl_smac_fuzzers -j "$(nproc)" >/dev/null
 fi
@@ -56,9 +71,15 @@ for t in "${targets[@]}"; do
   log="$build/logs/$t.log"
   start=$(date +%s.%N)
   set +e
-  nice -n 19 "$build/fuzz/$t" "${limit[@]}" "${dict[@]}" -rss_limit_mb=2048 -timeout=25 \
-    -print_final_stats=1 -artifact_prefix="$build/artifacts/$t-" "$corpus" "${seeds[@]}" >"$log" 2>&1
+  nice -n 19 "${runner[@]}" "$build/fuzz/$t" "${limit[@]}" "${dict[@]}" -rss_limit_mb=2048 -timeout=25 \
+    -print_final_stats=1 -artifact_prefix="$build/artifacts/$t-" "$corpus" "${seeds[@]}" >"$log" 2>&1 &
+  pid=$!
+  wait $pid
   rc=$?
+  # valgrind exits at the first error before libFuzzer can save the input: keep the scratch file.
+  for f in /dev/shm/pcl_smac_fuzz_"$pid".* /tmp/pcl_smac_fuzz_"$pid".*; do
+    [ -f "$f" ] && mv "$f" "$build/artifacts/$t-valgrind-input"
+  done
   set -e
   secs=$(echo "$(date +%s.%N) - $start" | bc)
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -9,7 +9,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread
   libembree-dev libtbb-dev
   xvfb xauth
-  clang libclang-rt-14-dev bc
+  clang libclang-rt-14-dev bc valgrind python3
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -187,7 +187,8 @@ void checkPcdHeader(const std::string& path, const ScanLimits& limits) {
                                std::to_string(available) + " bytes of data");
   };
   if (startsWith(data_kind, "binary_compressed")) {
-    if (need == 0) return;
+    // Even for a header of no points PCL reads the stored sizes and allocates the
+    // uncompressed one (found by fuzz/fuzz_read_pcd: 3.7 GB for a 200-byte file).
     std::uint32_t sizes_word[2] = {0, 0};
     in.clear();
     in.seekg(static_cast<std::streamoff>(data_offset));

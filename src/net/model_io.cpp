@@ -4,6 +4,8 @@
 #include <iterator>
 #include <sstream>
 
+#include <boost/crc.hpp>
+
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/error.h"
 #include "header_fields.h"
@@ -11,6 +13,13 @@
 namespace pcl_smac::net {
 namespace {
 const char* const kMagic = "pcl_smac-model";
+
+/// The standard CRC-32 (as zlib and Python's zlib.crc32 compute it).
+std::uint32_t crc32Of(const char* data, std::size_t size) {
+  boost::crc_32_type crc;
+  crc.process_bytes(data, size);
+  return crc.checksum();
+}
 
 std::string joinDoubles(const double* v, std::size_t n) {
   std::ostringstream s;
@@ -78,6 +87,7 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   archive.save_to(body);
   const std::string weights = body.str();
   h << "weights_bytes " << weights.size() << "\n";
+  h << "weights_crc32 " << crc32Of(weights.data(), weights.size()) << "\n";
   h << "end\n";
   return h.str() + weights;
 }
@@ -97,6 +107,10 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     std::istringstream s(line.substr(std::string(kMagic).size()));
     s >> version;
   }
+  if (version == 1)
+    throw fileError(source, "model format version 1 (no weights checksum), this library reads " +
+                                std::to_string(kModelFormatVersion) +
+                                "; convert it with scripts/upgrade_model_format.py");
   if (version != kModelFormatVersion)
     throw fileError(source, "model format version " + std::to_string(version) + ", this library reads " +
                                 std::to_string(kModelFormatVersion));
@@ -154,6 +168,13 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
   if (static_cast<unsigned long long>(weights_bytes) > bytes.size() - offset)
     throw fileError(source, "truncated model file (" + std::to_string(bytes.size() - offset) + " of " +
                                 std::to_string(weights_bytes) + " weight bytes)");
+  // LibTorch's archive reader is not hardened against corrupt input: it only gets bytes
+  // whose checksum the writer stored.
+  const auto stored_crc = parseNumber<unsigned long long>(kv, "weights_crc32", source);
+  const std::uint32_t crc = crc32Of(bytes.data() + offset, static_cast<std::size_t>(weights_bytes));
+  if (stored_crc != crc)
+    throw fileError(source, "corrupt model file: the weights' CRC-32 is " + std::to_string(crc) +
+                                ", the header says " + std::to_string(stored_crc));
   m.net = SmacNet(c);
   std::map<std::string, std::pair<std::vector<int64_t>, c10::ScalarType>> shapes;
   for (const auto& p : m.net->named_parameters()) shapes[p.key()] = {p.value().sizes().vec(), p.value().scalar_type()};

@@ -7,7 +7,6 @@
 
 namespace pcl_smac::net {
 namespace {
-constexpr auto kChannelsLast = at::MemoryFormat::ChannelsLast;
 }
 
 LabeledScan augment(const LabeledScan& scan, const AugmentParams& params, std::mt19937_64& rng) {

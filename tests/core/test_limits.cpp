@@ -107,6 +107,14 @@ TEST(PcdHeaderGuard, RejectsHeadersThatWouldMakePclAllocateGigabytes) {
   writeText(dir.file("lzf.pcd"), std::string(kHeader3) + "DATA binary_compressed\n" + data);
   EXPECT_NE(errorOf([&] { readPcd(dir.file("lzf.pcd"), cloud); }).find("corrupt binary_compressed"),
             std::string::npos);
+  // A header of no points whose binary_compressed data still claims 3.7 GB: PCL allocates
+  // the claimed size whatever the header says.
+  std::string empty_data(16, '\0');
+  const std::uint32_t empty_sizes[2] = {8, 3764404232u};
+  std::memcpy(empty_data.data(), empty_sizes, 8);
+  writeText(dir.file("lzf0.pcd"), "VERSION 0.7\nFIELDS x y z\nDATA binary_compressed\n" + empty_data);
+  EXPECT_NE(errorOf([&] { readPcd(dir.file("lzf0.pcd"), cloud); }).find("corrupt binary_compressed"),
+            std::string::npos);
   // Counts that do not parse, fields declared twice as many times as sizes.
   writeText(dir.file("count.pcd"),
             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
@@ -185,5 +193,5 @@ TEST(PcdHeaderGuard, EveryFuzzerRegressionIsRefusedNamingTheFile) {
     EXPECT_NE(msg.find(entry.path().string()), std::string::npos) << entry.path() << ": '" << msg << "'";
     ++n;
   }
-  EXPECT_GE(n, 6);
+  EXPECT_GE(n, 7);
 }

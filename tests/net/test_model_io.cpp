@@ -1,6 +1,7 @@
 // Model files: round trip, and a clear pcl_smac::Error for missing, truncated,
 // other-architecture and other-class-count files.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -161,6 +162,50 @@ TEST(ModelIo, CorruptWeightsHeader) {
   // The header ends the file without a newline after "end".
   spit(path, original.substr(0, original.find("end\n") + 3));
   expectErrorContaining([&] { readModel(path); }, path, "truncated model file");
+}
+
+TEST(ModelIo, CorruptWeightsAreCaughtByTheChecksumBeforeLibTorchSeesThem) {
+  const ModelInfo info = tinyInfo();
+  SmacNet net(info.config);
+  const std::string original = serializeModel(net, info);
+  const std::string path = tempPath("bitflip.smac");
+  // One flipped bit anywhere in the archive: its zip directory, a tensor's bytes, the end.
+  const std::size_t weights_at = original.find("end\n") + 4;
+  for (const std::size_t at : {weights_at + 10, (weights_at + original.size()) / 2, original.size() - 3}) {
+    std::string bytes = original;
+    bytes[at] = static_cast<char>(bytes[at] ^ 0x10);
+    spit(path, bytes);
+    expectErrorContaining([&] { readModel(path); }, path, "corrupt model file: the weights' CRC-32");
+  }
+  std::string no_crc = original;
+  const auto at = no_crc.find("weights_crc32 ");
+  ASSERT_NE(at, std::string::npos);
+  no_crc.erase(at, no_crc.find('\n', at) + 1 - at);
+  spit(path, no_crc);
+  expectErrorContaining([&] { readModel(path); }, path, "model header has no 'weights_crc32'");
+}
+
+TEST(ModelIo, FormatOneIsRefusedAndTheUpgradeScriptConvertsIt) {
+  const ModelInfo info = tinyInfo();
+  SmacNet net(info.config);
+  net->eval();
+  const std::string v2 = serializeModel(net, info);
+  // A format-1 file is the same without the checksum line.
+  std::string v1 = v2;
+  v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
+  const auto at = v1.find("weights_crc32 ");
+  v1.erase(at, v1.find('\n', at) + 1 - at);
+  const std::string old_path = tempPath("format1.smac"), new_path = tempPath("format2.smac");
+  spit(old_path, v1);
+  expectErrorContaining([&] { readModel(old_path); }, old_path, "upgrade_model_format.py");
+  const std::string script = std::string(PCL_SMAC_SOURCE_DIR) + "/scripts/upgrade_model_format.py";
+  ASSERT_EQ(std::system(("python3 '" + script + "' '" + old_path + "' '" + new_path + "'").c_str()), 0);
+  EXPECT_EQ(slurp(new_path), v2);  // the very bytes the library writes
+  EXPECT_EQ(slurp(old_path), v1);  // input untouched
+  // Converting a format-2 file, or onto the input, is refused.
+  EXPECT_NE(std::system(("python3 '" + script + "' '" + new_path + "' '" + old_path + ".x' 2>/dev/null").c_str()), 0);
+  EXPECT_NE(std::system(("python3 '" + script + "' '" + old_path + "' '" + old_path + "' 2>/dev/null").c_str()), 0);
+  EXPECT_EQ(slurp(old_path), v1);
 }
 
 TEST(ModelIo, NonFiniteWeights) {

@@ -331,6 +331,24 @@ std::optional<Invocation> smacSimulate(Case c, const Inputs& in, const std::stri
   return std::nullopt;
 }
 
+// The cases that hand a tool a bad SemanticKITTI dataset directory (smac_sim_report and
+// smac_infer read datasets the same way): the same inputs and the same expected messages.
+// `run` builds the tool's arguments for a dataset root.
+template <class Run>
+Invocation badDatasetCase(Case c, const Inputs& in, const Run& run) {
+  switch (c) {
+    case Case::EmptyFile: return Invocation{run(in.file("ds_empty")), "", {{"000000.label"}, {"0 labels"}}};
+    case Case::TruncatedFile:
+      return Invocation{run(in.file("ds_truncated")), "", {{"000000.bin"}, {"multiple of 16"}}};
+    case Case::WrongLengthLabels:
+      return Invocation{run(in.file("ds_short")), "", {{"000000.label"}, {"123 labels"}}};
+    case Case::TenMillionPoints: return Invocation{run(in.bigDataset()), "", {{"000000.bin"}, {"limit"}}};
+    case Case::MissingFile:
+    default:  // only the five cases above and MissingFile come here
+      return Invocation{run(in.file("no_such_dataset")), "", {{"no_such_dataset"}}};
+  }
+}
+
 std::optional<Invocation> smacSimReport(Case c, const Inputs& in, const std::string& out, std::string& why) {
   const std::string report = out + "/report.md";
   auto run = [&](const std::string& real) {
@@ -338,19 +356,15 @@ std::optional<Invocation> smacSimReport(Case c, const Inputs& in, const std::str
   };
   switch (c) {
     case Case::MissingFile:
-      return Invocation{run(in.file("no_such_dataset")), "", {{"no_such_dataset"}}};
     case Case::EmptyFile:
-      return Invocation{run(in.file("ds_empty")), "", {{"000000.label"}, {"0 labels"}}};
     case Case::TruncatedFile:
-      return Invocation{run(in.file("ds_truncated")), "", {{"000000.bin"}, {"multiple of 16"}}};
     case Case::WrongLengthLabels:
-      return Invocation{run(in.file("ds_short")), "", {{"000000.label"}, {"123 labels"}}};
+    case Case::TenMillionPoints:
+      return badDatasetCase(c, in, run);
     case Case::NanInfCoordinates:
       // Handled: the 200 points with a NaN / Inf coordinate or remission count as points
       // but add no range or remission (no "nan" in the report).
       return Invocation{run(in.file("ds_naninf")), "", {{"000000.bin"}}, true, {{"500 (500-500)"}}};
-    case Case::TenMillionPoints:
-      return Invocation{run(in.bigDataset()), "", {{"000000.bin"}, {"limit"}}};
     case Case::UnknownOption:
       return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
     case Case::UnwritableOutputDir: return std::nullopt;
@@ -443,17 +457,13 @@ std::optional<Invocation> smacInfer(Case c, const Inputs& in, const std::string&
   };
   switch (c) {
     case Case::MissingFile:
-      return Invocation{run(in.file("no_such_dataset")), "", {{"no_such_dataset"}}};
     case Case::EmptyFile:
-      return Invocation{run(in.file("ds_empty")), "", {{"000000.label"}, {"0 labels"}}};
     case Case::TruncatedFile:
-      return Invocation{run(in.file("ds_truncated")), "", {{"000000.bin"}, {"multiple of 16"}}};
     case Case::WrongLengthLabels:
-      return Invocation{run(in.file("ds_short")), "", {{"000000.label"}, {"123 labels"}}};
+    case Case::TenMillionPoints:
+      return badDatasetCase(c, in, run);
     case Case::NanInfCoordinates:
       return Invocation{run(in.file("ds_naninf")), "", {{"000000.bin"}}, true, {{"segmented 1 scans"}}};
-    case Case::TenMillionPoints:
-      return Invocation{run(in.bigDataset()), "", {{"000000.bin"}, {"limit"}}};
     case Case::UnknownOption:
       return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
     case Case::UnwritableOutputDir: return std::nullopt;

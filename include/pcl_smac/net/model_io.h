@@ -2,8 +2,9 @@
 /// \file model_io.h
 /// Model files (.smac): a short text header (format version, architecture, class count,
 /// sensor, input normalisation, SMA / BFS parameters, training provenance) followed by the
-/// parameters and buffers of SmacNet as a LibTorch archive. A missing, truncated,
-/// other-architecture or other-class-count file is a pcl_smac::Error naming the file.
+/// parameters and buffers of SmacNet as a LibTorch archive, guarded by its size and CRC-32
+/// in the header. A missing, truncated, corrupt, other-architecture or other-class-count
+/// file is a pcl_smac::Error naming the file.
 
 #include <cstdint>
 #include <map>
@@ -17,8 +18,10 @@
 
 namespace pcl_smac::net {
 
-/// Current model file format version.
-constexpr int kModelFormatVersion = 1;
+/// Current model file format version. Version 2 added `weights_crc32`, so that LibTorch's
+/// archive reader only ever sees the bytes the writer produced;
+/// scripts/upgrade_model_format.py converts version 1 files.
+constexpr int kModelFormatVersion = 2;
 
 /// Everything a model file says besides the weights.
 struct ModelInfo {
