@@ -47,7 +47,10 @@ if [ $no_build -eq 0 ]; then
   cmake -S "$here" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPCL_SMAC_BUILD_FUZZERS=ON -DPCL_SMAC_FUZZ_WITH_SANITIZERS=$sanitizers \
     -DPCL_SMAC_BUILD_TESTS=OFF -DPCL_SMAC_BUILD_TOOLS=OFF >/dev/null
-  nice -n 19 cmake --build "$build" --target pcl_smac_fuzzers -j "$(nproc)" >/dev/null
+  # Only the named targets when there are some (fuzz_model_file needs all of LibTorch's code).
+  build_targets=(pcl_smac_fuzzers)
+  [ ${#targets[@]} -gt 0 ] && build_targets=("${targets[@]}")
+  nice -n 19 cmake --build "$build" --target "${build_targets[@]}" -j "$(nproc)" >/dev/null
 fi
 
 if [ ${#targets[@]} -eq 0 ]; then

@@ -14,7 +14,9 @@ LabeledScan augment(const LabeledScan& scan, const AugmentParams& params, std::m
   const double angle = params.rotate ? uni(rng) * 2.0 * M_PI : 0.0;
   const bool flip = params.flip && uni(rng) < 0.5;
   const double scale = params.scale_min + (params.scale_max - params.scale_min) * uni(rng);
-  std::normal_distribution<float> noise(0.0f, static_cast<float>(params.jitter_std));
+  // normal_distribution requires a positive stddev; it is only drawn from when jitter is on.
+  const bool jitter = params.jitter_std > 0;
+  std::normal_distribution<float> noise(0.0f, jitter ? static_cast<float>(params.jitter_std) : 1.0f);
   const float c = static_cast<float>(std::cos(angle) * scale), s = static_cast<float>(std::sin(angle) * scale);
   LabeledScan out;
   out.labels = scan.labels;
@@ -25,7 +27,7 @@ LabeledScan augment(const LabeledScan& scan, const AugmentParams& params, std::m
     p.x = c * x - s * y;
     p.y = s * x + c * y;
     p.z = static_cast<float>(p.z * scale);
-    if (params.jitter_std > 0) {
+    if (jitter) {
       p.x += noise(rng);
       p.y += noise(rng);
       p.z += noise(rng);
