@@ -17,5 +17,7 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPCL_SMAC_SANITI
 cmake --build "$build" -j "$(nproc)" ${SANITIZE_TARGETS:+--target $SANITIZE_TARGETS}
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
+# Third-party leaks on failed writes (PCL's PCD writer, VTK's PNG writer): see the file.
+export LSAN_OPTIONS="suppressions=$here/scripts/lsan_suppressions.txt:print_suppressions=0:${LSAN_OPTIONS:-}"
 # shellcheck disable=SC2086
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" ${SANITIZE_CTEST_ARGS:--LE package}
