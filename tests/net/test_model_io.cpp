@@ -42,6 +42,14 @@ void spit(const std::string& path, const std::string& bytes) {
   f << bytes;
 }
 
+// `bytes` without the header line that starts with `key` (the test fails if there is none).
+std::string withoutHeaderLine(std::string bytes, const std::string& key) {
+  const auto at = bytes.find(key);
+  EXPECT_NE(at, std::string::npos) << key;
+  if (at != std::string::npos) bytes.erase(at, bytes.find('\n', at) + 1 - at);
+  return bytes;
+}
+
 // The call throws a pcl_smac::Error that names `path` and contains `needle`.
 void expectErrorContaining(const std::function<void()>& f, const std::string& path, const std::string& needle) {
   try {
@@ -177,11 +185,7 @@ TEST(ModelIo, CorruptWeightsAreCaughtByTheChecksumBeforeLibTorchSeesThem) {
     spit(path, bytes);
     expectErrorContaining([&] { readModel(path); }, path, "corrupt model file: the weights' CRC-32");
   }
-  std::string no_crc = original;
-  const auto at = no_crc.find("weights_crc32 ");
-  ASSERT_NE(at, std::string::npos);
-  no_crc.erase(at, no_crc.find('\n', at) + 1 - at);
-  spit(path, no_crc);
+  spit(path, withoutHeaderLine(original, "weights_crc32 "));
   expectErrorContaining([&] { readModel(path); }, path, "model header has no 'weights_crc32'");
 }
 
@@ -193,8 +197,7 @@ TEST(ModelIo, FormatOneIsRefusedAndTheUpgradeScriptConvertsIt) {
   // A format-1 file is the same without the checksum line.
   std::string v1 = v2;
   v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
-  const auto at = v1.find("weights_crc32 ");
-  v1.erase(at, v1.find('\n', at) + 1 - at);
+  v1 = withoutHeaderLine(v1, "weights_crc32 ");
   const std::string old_path = tempPath("format1.smac"), new_path = tempPath("format2.smac");
   spit(old_path, v1);
   expectErrorContaining([&] { readModel(old_path); }, old_path, "upgrade_model_format.py");
