@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
 """Converts a pcl_smac model file of format 1 to format 2 (adds weights_crc32).
 
+A training checkpoint (`checkpoint.ckpt`, first line `pcl_smac-checkpoint 1`) embeds a model
+file; its embedded model is converted the same way and `model_bytes` updated, so that
+`smac_train --resume` of today can continue a run started before format 2. The optimizer
+state is copied unchanged.
+
 Format 2 (include/pcl_smac/net/model_io.h) stores the CRC-32 of the LibTorch weights
 archive in the header; the weights themselves are unchanged, so the converted model gives
 bit-identical results. The output is written to a temporary name and renamed; the input
 is never modified.
 
-Usage: scripts/upgrade_model_format.py IN.smac OUT.smac
+Usage: scripts/upgrade_model_format.py IN.smac|IN.ckpt OUT
 """
 import os
 import sys
@@ -52,6 +57,36 @@ def upgrade(data, source):
     return b"\n".join(out) + b"\nend\n" + weights
 
 
+def read_header(data, source, what):
+    """Returns (header lines without the final 'end', offset of the payload)."""
+    lines = []
+    pos = 0
+    while True:
+        eol = data.find(b"\n", pos)
+        if eol < 0:
+            fail(f"{source}: truncated {what} (header not terminated)")
+        line = data[pos:eol]
+        pos = eol + 1
+        if line == b"end":
+            return lines, pos
+        lines.append(line)
+
+
+def upgrade_checkpoint(data, source):
+    lines, pos = read_header(data, source, "checkpoint")
+    fields = dict(l.split(b" ", 1) for l in lines[1:] if b" " in l)
+    try:
+        model_bytes = int(fields[b"model_bytes"])
+        optim_bytes = int(fields[b"optim_bytes"])
+    except (KeyError, ValueError):
+        fail(f"{source}: checkpoint header has no valid model_bytes / optim_bytes")
+    if model_bytes <= 0 or optim_bytes < 0 or len(data) < pos + model_bytes + optim_bytes:
+        fail(f"{source}: truncated checkpoint ({len(data) - pos} of {model_bytes + optim_bytes} payload bytes)")
+    model = upgrade(data[pos:pos + model_bytes], source + " (embedded model)")
+    out = [b"model_bytes %d" % len(model) if l.startswith(b"model_bytes ") else l for l in lines]
+    return b"\n".join(out) + b"\nend\n" + model + data[pos + model_bytes:pos + model_bytes + optim_bytes]
+
+
 def main():
     if len(sys.argv) != 3 or sys.argv[1] in ("-h", "--help"):
         print(__doc__.strip().splitlines()[-1], file=sys.stderr)
@@ -64,7 +99,7 @@ def main():
             data = f.read()
     except OSError as e:
         fail(f"{src}: cannot open model file: {e.strerror}")
-    result = upgrade(data, src)
+    result = upgrade_checkpoint(data, src) if data.startswith(b"pcl_smac-checkpoint 1\n") else upgrade(data, src)
     directory = os.path.dirname(os.path.abspath(dst))
     try:
         fd, tmp = tempfile.mkstemp(prefix=os.path.basename(dst) + ".", suffix=".tmp", dir=directory)

@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
         ("scan-reuse", po::value(&o.scan_reuse)->default_value(4), "crops taken from each scan")
         ("lr", po::value(&o.lr)->default_value(0.01), "peak learning rate (SGD, momentum 0.9)")
         ("weight-decay", po::value(&o.weight_decay)->default_value(1e-5), "weight decay")
+        ("class-weight-power", po::value(&o.class_weight_power)->default_value(0.5),
+         "cross-entropy class weights (content + 0.001)^-power: 0.5 or 1 (RangeNet++)")
         ("warmup", po::value(&o.warmup_steps)->default_value(100), "linear warm-up steps before the cosine decay")
         ("seed", po::value(&o.seed)->default_value(1), "seed of initialisation, scan order, augmentation and crops")
         ("threads", po::value(&o.threads)->default_value(2), "LibTorch threads")

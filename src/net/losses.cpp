@@ -15,13 +15,14 @@ torch::Tensor zeroLike(const torch::Tensor& t) { return (t.sum() * 0.0); }
 }  // namespace
 
 std::vector<float> classWeightsFromFrequencies(const std::vector<double>& frequencies,
-                                               const std::vector<int>& ignored, double eps) {
+                                               const std::vector<int>& ignored, double eps, double power) {
+  if (!(power > 0.0 && power <= 4.0)) throw Error("class weights: power must be in (0, 4]");
   std::vector<float> w(frequencies.size(), 0.0f);
   double sum = 0.0;
   int n = 0;
   for (std::size_t c = 0; c < w.size(); ++c) {
     if (std::find(ignored.begin(), ignored.end(), static_cast<int>(c)) != ignored.end()) continue;
-    w[c] = static_cast<float>(1.0 / std::sqrt(std::max(0.0, frequencies[c]) + eps));
+    w[c] = static_cast<float>(std::pow(std::max(0.0, frequencies[c]) + eps, -power));
     sum += w[c];
     ++n;
   }

@@ -68,7 +68,8 @@ Trainer::Trainer(TrainOptions options, ClassConfig classes, ScanSource source, s
   optimizer_ = std::make_unique<torch::optim::SGD>(
       net_->parameters(),
       torch::optim::SGDOptions(opt_.lr).momentum(opt_.momentum).weight_decay(opt_.weight_decay));
-  const auto w = classWeightsFromFrequencies(classes_.trainFrequencies(), classes_.ignoredIds());
+  const auto w = classWeightsFromFrequencies(classes_.trainFrequencies(), classes_.ignoredIds(), 1e-3,
+                                            opt_.class_weight_power);
   class_weights_ = torch::tensor(w, torch::kFloat);
   std::filesystem::create_directories(opt_.out_dir);
 }

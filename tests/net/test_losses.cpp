@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "pcl_smac/core/error.h"
 #include "pcl_smac/net/losses.h"
 
 using namespace pcl_smac::net;
@@ -27,6 +28,15 @@ TEST(Losses, ClassWeightsInverseSqrtNormalised) {
   // 1/sqrt: 5 and 10, normalised to mean 1 -> 2/3 and 4/3.
   EXPECT_NEAR(w[1], 2.0 / 3.0, 1e-6);
   EXPECT_NEAR(w[2], 4.0 / 3.0, 1e-6);
+}
+
+TEST(Losses, ClassWeightsInversePowerOne) {
+  // RangeNet++'s 1 / (f + eps): 25 and 100, normalised to mean 1 -> 0.4 and 1.6.
+  const auto w = classWeightsFromFrequencies({0.5, 0.04, 0.01}, {0}, 0.0, 1.0);
+  EXPECT_EQ(w[0], 0.0f);
+  EXPECT_NEAR(w[1], 0.4, 1e-6);
+  EXPECT_NEAR(w[2], 1.6, 1e-6);
+  EXPECT_THROW(classWeightsFromFrequencies({0.5, 0.04}, {0}, 1e-3, 0.0), pcl_smac::Error);
 }
 
 TEST(Losses, WeightedCrossEntropyValueAndGradient) {

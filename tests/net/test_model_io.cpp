@@ -211,6 +211,33 @@ TEST(ModelIo, FormatOneIsRefusedAndTheUpgradeScriptConvertsIt) {
   EXPECT_EQ(slurp(old_path), v1);
 }
 
+TEST(ModelIo, TheUpgradeScriptConvertsTheModelInsideACheckpoint) {
+  const ModelInfo info = tinyInfo();
+  SmacNet net(info.config);
+  net->eval();
+  const std::string v2 = serializeModel(net, info);
+  std::string v1 = v2;
+  v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
+  v1 = withoutHeaderLine(v1, "weights_crc32 ");
+  // The trainer's checkpoint layout: header, the model file, the optimizer archive.
+  const std::string optim = std::string("optimizer\0bytes", 15);
+  const auto checkpoint = [&](const std::string& model) {
+    return "pcl_smac-checkpoint 1\nstep 1200\nbest_pq 0.25\nmodel_bytes " + std::to_string(model.size()) +
+           "\noptim_format momentum_by_index\noptim_bytes " + std::to_string(optim.size()) + "\nend\n" + model + optim;
+  };
+  const std::string old_path = tempPath("format1.ckpt"), new_path = tempPath("format2.ckpt");
+  spit(old_path, checkpoint(v1));
+  const std::string script = std::string(PCL_SMAC_SOURCE_DIR) + "/scripts/upgrade_model_format.py";
+  ASSERT_EQ(std::system(("python3 '" + script + "' '" + old_path + "' '" + new_path + "'").c_str()), 0);
+  EXPECT_EQ(slurp(new_path), checkpoint(v2));  // model converted, sizes updated, the rest as it was
+  EXPECT_EQ(slurp(old_path), checkpoint(v1));
+  // A checkpoint cut inside its optimizer state is refused.
+  const std::string cut = checkpoint(v1).substr(0, checkpoint(v1).size() - 4);
+  spit(old_path, cut);
+  EXPECT_NE(std::system(("python3 '" + script + "' '" + old_path + "' '" + new_path + ".x' 2>/dev/null").c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(new_path + ".x"));
+}
+
 TEST(ModelIo, NonFiniteWeights) {
   const ModelInfo info = tinyInfo();
   SmacNet net(info.config);

@@ -16,10 +16,12 @@ struct LossWeights {
 };
 
 /// Class weights for the weighted cross-entropy from class frequencies f_c:
-/// w_c = 1 / sqrt(f_c + eps), normalised to mean 1 over the non-ignored classes;
-/// ignored classes get 0.
+/// w_c = (f_c + eps)^-power, normalised to mean 1 over the non-ignored classes;
+/// ignored classes get 0. power 0.5 (1 / sqrt, the default) or 1 (RangeNet++'s and
+/// SalsaNext's 1 / (f + 0.001)); see docs/network.md, "Losses".
 std::vector<float> classWeightsFromFrequencies(const std::vector<double>& frequencies,
-                                               const std::vector<int>& ignored, double eps = 1e-3);
+                                               const std::vector<int>& ignored, double eps = 1e-3,
+                                               double power = 0.5);
 
 /// Weighted cross-entropy. logits B x C x H x W, labels B x H x W (int64, 0 = ignored).
 torch::Tensor weightedCrossEntropy(const torch::Tensor& logits, const torch::Tensor& labels,

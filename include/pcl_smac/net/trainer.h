@@ -27,6 +27,9 @@ struct TrainOptions {
   NetConfig net;
   SensorParams sensor = SensorParams::hdl64();
   LossWeights loss;
+  /// Weighted cross-entropy: w_c = (f_c + 0.001)^-power from the YAML's `content`
+  /// (classWeightsFromFrequencies); 0.5 (default) or 1 (RangeNet++ / SalsaNext).
+  double class_weight_power = 0.5;
   SmaParams sma;
   AugmentParams augment;
   double bfs_radius = 0.75;       ///< BFS radius of the core pipeline used for validation
