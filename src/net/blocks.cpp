@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "pcl_smac/core/error.h"
+#include "clsa_kernels.h"
 
 namespace pcl_smac::net {
 namespace {
@@ -102,6 +103,15 @@ torch::Tensor ClsaConvImpl::attention(const torch::Tensor& geometry) {
 }
 
 torch::Tensor ClsaConvImpl::forward(const torch::Tensor& x, const torch::Tensor& geometry) {
+  if (torch::GradMode::is_enabled() || x.scalar_type() != torch::kFloat || geometry.scalar_type() != torch::kFloat ||
+      !x.device().is_cpu() || !geometry.device().is_cpu())
+    return forwardOps(x, geometry);
+  const auto rel = detail::stackedRelativeGeometry(geometry, offsets_, kClampMetres);
+  const auto logits = mlp_->forward(rel);
+  return mix_(detail::attendNeighbourhood(x, logits, offsets_));
+}
+
+torch::Tensor ClsaConvImpl::forwardOps(const torch::Tensor& x, const torch::Tensor& geometry) {
   using torch::indexing::Slice;
   const int H = static_cast<int>(x.size(2));
   const int W = static_cast<int>(x.size(3));

@@ -27,6 +27,35 @@ TEST(Blocks, NeighbourhoodShapes) {
   EXPECT_THROW(neighbourhoodOffsets(NeighbourhoodShape::Cross, 4), pcl_smac::Error);
 }
 
+TEST(Blocks, ClsaFusedInferenceEqualsTheDifferentiableOps) {
+  torch::manual_seed(3);
+  for (const auto shape : {NeighbourhoodShape::Cross, NeighbourhoodShape::Diamond, NeighbourhoodShape::Square,
+                           NeighbourhoodShape::SquareDilated})
+    for (const int kernel : {3, 5}) {
+      ClsaConv clsa(6, 7, shape, kernel, 8);
+      clsa->eval();
+      // Positions up to +-8 m (beyond the 3 m clamp), a third of the pixels empty, 2 scans;
+      // 5 x 9 pixels so that every neighbour of the 5 x 5 shapes leaves the image somewhere.
+      auto geometry = torch::randn({2, 5, 5, 9}) * 8.0;
+      geometry.select(1, 4).copy_((torch::rand({2, 5, 9}) > 0.33).to(torch::kFloat));
+      geometry = geometry.contiguous(kCL);
+      const auto x = randomCL({2, 6, 5, 9});
+      const auto reference = clsa->forwardOps(x, geometry);
+      torch::Tensor fused;
+      {
+        torch::NoGradGuard no_grad;
+        fused = clsa(x, geometry);
+      }
+      ASSERT_EQ(fused.sizes(), reference.sizes());
+      EXPECT_TRUE(fused.is_contiguous(kCL));
+      EXPECT_LT((fused - reference).abs().max().item<float>(), 1e-5f)
+          << "shape " << static_cast<int>(shape) << " kernel " << kernel;
+      // And on a plain NCHW input (the kernels make their own channels_last copies).
+      torch::NoGradGuard no_grad;
+      EXPECT_LT((clsa(x.contiguous(), geometry.contiguous()) - reference).abs().max().item<float>(), 1e-5f);
+    }
+}
+
 TEST(Blocks, ClsaAttentionSumsToOnePerChannel) {
   torch::NoGradGuard ng;
   ClsaConv clsa(8, 12, NeighbourhoodShape::Cross, 3, 8);

@@ -46,7 +46,11 @@ class ClsaConvImpl : public torch::nn::Module {
  public:
   ClsaConvImpl(int in, int out, NeighbourhoodShape shape, int kernel, int hidden);
   /// x: B x in x H x W; geometry: B x 5 x H x W (raw metres). Returns B x out x H x W.
+  /// With gradients enabled this is forwardOps(); without (inference, validation) fused
+  /// kernels compute the same values in one pass each (docs/network.md, "Speed").
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& geometry);
+  /// The differentiable path: LibTorch operations, one per neighbour and step.
+  torch::Tensor forwardOps(const torch::Tensor& x, const torch::Tensor& geometry);
   /// The attention weights (n x B x in x H x W, summing to 1 over n), for tests.
   torch::Tensor attention(const torch::Tensor& geometry);
   const std::vector<std::pair<int, int>>& offsets() const { return offsets_; }
