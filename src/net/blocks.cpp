@@ -106,9 +106,15 @@ torch::Tensor ClsaConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
   if (torch::GradMode::is_enabled() || x.scalar_type() != torch::kFloat || geometry.scalar_type() != torch::kFloat ||
       !x.device().is_cpu() || !geometry.device().is_cpu())
     return forwardOps(x, geometry);
-  const auto rel = detail::stackedRelativeGeometry(geometry, offsets_, kClampMetres);
-  const auto logits = mlp_->forward(rel);
-  return mix_(detail::attendNeighbourhood(x, logits, offsets_));
+  const auto conv = [&](std::size_t index) { return mlp_->ptr<torch::nn::Conv2dImpl>(index); };
+  detail::ClsaMlpWeights w;
+  w.w0 = conv(0)->weight.flatten(1);
+  w.b0 = conv(0)->bias;
+  w.w1 = conv(2)->weight.flatten(1);
+  w.b1 = conv(2)->bias;
+  w.w2 = conv(4)->weight.flatten(1);
+  w.b2 = conv(4)->bias;
+  return mix_(detail::clsaAttendFused(x, geometry, w, offsets_, kClampMetres));
 }
 
 torch::Tensor ClsaConvImpl::forwardOps(const torch::Tensor& x, const torch::Tensor& geometry) {

@@ -34,88 +34,100 @@ inline float expNonPositive(float x) {
 }
 }  // namespace
 
-torch::Tensor stackedRelativeGeometry(const torch::Tensor& geometry_in, const std::vector<std::pair<int, int>>& offsets,
-                                      float clamp_metres) {
+torch::Tensor clsaAttendFused(const torch::Tensor& x_in, const torch::Tensor& geometry_in, const ClsaMlpWeights& mlp,
+                              const std::vector<std::pair<int, int>>& offsets, float clamp_metres) {
+  if (x_in.dim() != 4 || x_in.scalar_type() != torch::kFloat || !x_in.device().is_cpu())
+    throw Error("CLSA kernel: features must be a 4-d float CPU tensor");
+  const auto x = x_in.contiguous();  // NCHW: a channel's row is contiguous along w
   const auto g = channelsLastFloat(geometry_in, "geometry");
-  const int64_t B = g.size(0), G = g.size(1), H = g.size(2), W = g.size(3);
-  if (G != 5) throw Error("CLSA kernel: geometry must have 5 channels");
-  const int64_t N = static_cast<int64_t>(offsets.size());
-  auto out = torch::empty({N * B, G, H, W}, g.options().memory_format(kCL));
-  const float* src = g.data_ptr<float>();
-  float* dst = out.data_ptr<float>();
-  // Channels-last: element (b, c, h, w) at ((b * H + h) * W + w) * 5 + c.
-  at::parallel_for(0, N * B * H, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t row = begin; row < end; ++row) {
-      const int64_t i = row / (B * H), b = (row / H) % B, h = row % H;
-      const int di = offsets[i].first, dj = offsets[i].second;
-      const int64_t nh = h + di;
-      const float* centre_row = src + (b * H + h) * W * G;
-      float* o = dst + ((i * B + b) * H + h) * W * G;
-      for (int64_t w = 0; w < W; ++w, o += G) {
-        const float* c = centre_row + w * G;
-        const int64_t nw = w + dj;
-        if (nh < 0 || nh >= H || nw < 0 || nw >= W) {  // the zero padding: no neighbour
-          for (int k = 0; k < 5; ++k) o[k] = 0.0f;
-          continue;
-        }
-        const float* n = src + ((b * H + nh) * W + nw) * G;
-        const float both = c[4] * n[4];
-        for (int k = 0; k < 4; ++k) o[k] = std::clamp((n[k] - c[k]) * both, -clamp_metres, clamp_metres);
-        o[4] = n[4];
-      }
-    }
-  });
-  return out;
-}
-
-torch::Tensor attendNeighbourhood(const torch::Tensor& x_in, const torch::Tensor& logits_in,
-                                  const std::vector<std::pair<int, int>>& offsets) {
-  const auto x = channelsLastFloat(x_in, "features");
-  const auto l = channelsLastFloat(logits_in, "logits");
   const int64_t B = x.size(0), C = x.size(1), H = x.size(2), W = x.size(3);
   const int64_t N = static_cast<int64_t>(offsets.size());
-  if (N == 0 || l.size(0) != N * B || l.size(1) != C || l.size(2) != H || l.size(3) != W)
-    throw Error("CLSA kernel: logits must be (neighbours * B) x C x H x W of the features");
-  auto out = torch::empty({B, C, H, W}, x.options().memory_format(kCL));
+  if (g.size(0) != B || g.size(1) != 5 || g.size(2) != H || g.size(3) != W)
+    throw Error("CLSA kernel: geometry must be B x 5 x H x W of the features");
+  const auto w0 = mlp.w0.contiguous(), b0 = mlp.b0.contiguous(), w1 = mlp.w1.contiguous(), b1 = mlp.b1.contiguous(),
+             w2 = mlp.w2.contiguous(), b2 = mlp.b2.contiguous();
+  const int64_t K = w0.size(0);  // hidden width
+  if (N == 0 || w0.size(1) != 5 || w1.size(0) != K || w1.size(1) != K || w2.size(0) != C || w2.size(1) != K ||
+      b0.numel() != K || b1.numel() != K || b2.numel() != C)
+    throw Error("CLSA kernel: MLP weights do not match 5 -> hidden -> hidden -> channels");
+  auto out = torch::empty({B, C, H, W}, x.options());
   const float* xs = x.data_ptr<float>();
-  const float* ls = l.data_ptr<float>();
+  const float* gs = g.data_ptr<float>();
   float* os = out.data_ptr<float>();
-  const int64_t plane = B * H * W * C;                                // one neighbour's logits
-  // One image row at a time: in channels-last memory a row of every neighbour's logits
-  // and of the shifted features is one contiguous run of W * C floats (the shift by dj
-  // moves the run by dj * C), so each loop below is long, branch-free and vectorised.
-  const int64_t run = W * C;
+  const float *W0 = w0.data_ptr<float>(), *B0 = b0.data_ptr<float>(), *W1 = w1.data_ptr<float>(),
+              *B1 = b1.data_ptr<float>(), *W2 = w2.data_ptr<float>(), *B2 = b2.data_ptr<float>();
+  // Row buffers, structure of arrays ([channel][w]) so that every inner loop runs over w.
   at::parallel_for(0, B * H, 1, [&](int64_t begin, int64_t end) {
-    std::vector<float> max_buffer(run), den_buffer(run), e_buffer(run);
-    float* __restrict__ m = max_buffer.data();
-    float* __restrict__ den = den_buffer.data();
-    float* __restrict__ e = e_buffer.data();
+    std::vector<float> geo(5 * W), h1(K * W), h2(K * W), logits(N * C * W), m(C * W), den(C * W), e(W);
     for (int64_t row = begin; row < end; ++row) {
       const int64_t b = row / H, h = row % H;
-      const int64_t p = (b * H + h) * run;
-      float* __restrict__ num = os + p;
-      const float* __restrict__ l0 = ls + p;
-      for (int64_t k = 0; k < run; ++k) m[k] = l0[k];
-      for (int64_t i = 1; i < N; ++i) {
-        const float* __restrict__ li = ls + i * plane + p;
-        for (int64_t k = 0; k < run; ++k) m[k] = std::max(m[k], li[k]);
-      }
-      for (int64_t k = 0; k < run; ++k) num[k] = den[k] = 0.0f;
+      const float* centre = gs + (b * H + h) * W * 5;  // channels-last row of the geometry
       for (int64_t i = 0; i < N; ++i) {
-        const float* __restrict__ li = ls + i * plane + p;
-        for (int64_t k = 0; k < run; ++k) e[k] = expNonPositive(li[k] - m[k]);
-        for (int64_t k = 0; k < run; ++k) den[k] += e[k];
         const int64_t nh = h + offsets[i].first, dj = offsets[i].second;
-        if (nh < 0 || nh >= H) continue;  // the whole row's neighbours are padding (zero)
-        // Columns w whose neighbour w + dj is inside the image: [w0, w1).
-        const int64_t w0 = std::max<int64_t>(0, -dj), w1 = std::min<int64_t>(W, W - dj);
-        if (w1 <= w0) continue;
-        const float* __restrict__ xi = xs + ((b * H + nh) * W + w0 + dj) * C;
-        float* __restrict__ target = num + w0 * C;
-        const float* __restrict__ ei = e + w0 * C;
-        for (int64_t k = 0, n = (w1 - w0) * C; k < n; ++k) target[k] += ei[k] * xi[k];
+        for (int64_t w = 0; w < W; ++w) {
+          const int64_t nw = w + dj;
+          const float* c = centre + w * 5;
+          if (nh < 0 || nh >= H || nw < 0 || nw >= W) {
+            for (int k = 0; k < 5; ++k) geo[k * W + w] = 0.0f;
+            continue;
+          }
+          const float* n = gs + ((b * H + nh) * W + nw) * 5;
+          const float both = c[4] * n[4];
+          for (int k = 0; k < 4; ++k) geo[k * W + w] = std::clamp((n[k] - c[k]) * both, -clamp_metres, clamp_metres);
+          geo[4 * W + w] = n[4];
+        }
+        // The MLP, one output channel at a time over the whole row.
+        const auto layer = [W](const float* in, int64_t in_ch, const float* weight, const float* bias,
+                               int64_t out_ch, float* result, bool relu) {
+          for (int64_t o = 0; o < out_ch; ++o) {
+            float* __restrict__ r = result + o * W;
+            for (int64_t w = 0; w < W; ++w) r[w] = bias[o];
+            for (int64_t k = 0; k < in_ch; ++k) {
+              const float a = weight[o * in_ch + k];
+              const float* __restrict__ v = in + k * W;
+              for (int64_t w = 0; w < W; ++w) r[w] += a * v[w];
+            }
+            if (relu)
+              for (int64_t w = 0; w < W; ++w) r[w] = std::max(r[w], 0.0f);
+          }
+        };
+        layer(geo.data(), 5, W0, B0, K, h1.data(), true);
+        layer(h1.data(), K, W1, B1, K, h2.data(), true);
+        layer(h2.data(), K, W2, B2, C, logits.data() + i * C * W, false);
       }
-      for (int64_t k = 0; k < run; ++k) num[k] /= den[k];
+      // Softmax over the neighbours per (channel, w), then the attended sum of the features.
+      float* __restrict__ mx = m.data();
+      float* __restrict__ dn = den.data();
+      float* __restrict__ ex = e.data();
+      const float* __restrict__ lg = logits.data();
+      for (int64_t k = 0; k < C * W; ++k) mx[k] = lg[k];
+      for (int64_t i = 1; i < N; ++i)
+        for (int64_t k = 0; k < C * W; ++k) mx[k] = std::max(mx[k], lg[i * C * W + k]);
+      for (int64_t k = 0; k < C * W; ++k) dn[k] = 0.0f;
+      float* out_row = os + b * C * H * W + h * W;  // + c * H * W: channel c of this row
+      for (int64_t c = 0; c < C; ++c)
+        for (int64_t w = 0; w < W; ++w) out_row[c * H * W + w] = 0.0f;
+      for (int64_t i = 0; i < N; ++i) {
+        const int64_t nh = h + offsets[i].first, dj = offsets[i].second;
+        const bool row_inside = nh >= 0 && nh < H;
+        const int64_t w0i = std::max<int64_t>(0, -dj), w1i = std::min<int64_t>(W, W - dj);
+        for (int64_t c = 0; c < C; ++c) {
+          const float* __restrict__ li = lg + (i * C + c) * W;
+          const float* __restrict__ mc = mx + c * W;
+          float* __restrict__ dc = dn + c * W;
+          for (int64_t w = 0; w < W; ++w) ex[w] = expNonPositive(li[w] - mc[w]);
+          for (int64_t w = 0; w < W; ++w) dc[w] += ex[w];
+          if (!row_inside || w1i <= w0i) continue;  // neighbours in the padding are zero
+          const float* __restrict__ xi = xs + ((b * C + c) * H + nh) * W + dj;
+          float* __restrict__ num = out_row + c * H * W;
+          for (int64_t w = w0i; w < w1i; ++w) num[w] += ex[w] * xi[w];
+        }
+      }
+      for (int64_t c = 0; c < C; ++c) {
+        float* __restrict__ num = out_row + c * H * W;
+        const float* __restrict__ dc = dn + c * W;
+        for (int64_t w = 0; w < W; ++w) num[w] /= dc[w];
+      }
     }
   });
   return out;

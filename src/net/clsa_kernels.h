@@ -1,9 +1,10 @@
 #pragma once
 /// \file clsa_kernels.h
-/// Fused CPU kernels of ClsaConv's forward pass without autograd (inference and
+/// The fused CPU kernel of ClsaConv's forward pass without autograd (inference and
 /// validation). The differentiable path (ClsaConvImpl::forwardOps) builds the same values
-/// from about 10 LibTorch operations per neighbour, each one pass over a
-/// C x H x W tensor; these kernels make one pass each. See docs/network.md, "Speed".
+/// from about 10 LibTorch operations per neighbour, each a pass over a C x H x W tensor,
+/// and materialises every neighbour's logits; this kernel keeps one image row in cache
+/// from the geometry to the attended features. See docs/network.md, "Speed".
 
 #include <utility>
 #include <vector>
@@ -12,16 +13,18 @@
 
 namespace pcl_smac::net::detail {
 
-/// The relative geometry of every neighbour, stacked along the batch in the order of
-/// `offsets`: (N*B) x 5 x H x W, channels_last; equal to
-/// cat({relativeGeometry(pad(geometry), ..., offsets[i]) for i}, 0). `geometry`: B x 5 x H x W float.
-torch::Tensor stackedRelativeGeometry(const torch::Tensor& geometry, const std::vector<std::pair<int, int>>& offsets,
-                                      float clamp_metres);
+/// The CLSA weight MLP (5 -> hidden -> hidden -> C, ReLU between) as plain matrices:
+/// w0 hidden x 5, w1 hidden x hidden, w2 C x hidden, biases of the output sizes.
+struct ClsaMlpWeights {
+  torch::Tensor w0, b0, w1, b1, w2, b2;
+};
 
-/// out[b,c,h,w] = sum_i softmax_i(logits[i*B+b,c,h,w]) * x[b,c,h+di,w+dj] (x zero outside the
-/// image), the attention and aggregation of eq. 3. x: B x C x H x W float; logits:
-/// (N*B) x C x H x W float. Returns B x C x H x W, channels_last.
-torch::Tensor attendNeighbourhood(const torch::Tensor& x, const torch::Tensor& logits,
-                                  const std::vector<std::pair<int, int>>& offsets);
+/// Everything of ClsaConv before the channel mixing, in one pass per image row: relative
+/// geometry, the MLP, the softmax over the neighbourhood and the aggregation; the
+/// logits never leave a per-thread row buffer. Equal, to float rounding, to what
+/// ClsaConvImpl::forwardOps computes before its channel mixing (tested in test_blocks).
+/// x: B x C x H x W float; geometry: B x 5 x H x W float; returns B x C x H x W (NCHW).
+torch::Tensor clsaAttendFused(const torch::Tensor& x, const torch::Tensor& geometry, const ClsaMlpWeights& mlp,
+                              const std::vector<std::pair<int, int>>& offsets, float clamp_metres);
 
 }  // namespace pcl_smac::net::detail
