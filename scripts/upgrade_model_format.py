@@ -24,18 +24,23 @@ def fail(message):
     sys.exit(1)
 
 
-def upgrade(data, source):
+def read_header(data, source, what):
+    """Returns (header lines without the final 'end', offset of the payload)."""
     lines = []
     pos = 0
     while True:
         eol = data.find(b"\n", pos)
         if eol < 0:
-            fail(f"{source}: truncated model file (header not terminated)")
+            fail(f"{source}: truncated {what} (header not terminated)")
         line = data[pos:eol]
         pos = eol + 1
         if line == b"end":
-            break
+            return lines, pos
         lines.append(line)
+
+
+def upgrade(data, source):
+    lines, pos = read_header(data, source, "model file")
     if not lines or lines[0] != b"pcl_smac-model 1":
         fail(f"{source}: not a pcl_smac model file of format 1 (first line {lines[0][:40]!r})"
              if lines else f"{source}: empty header")
@@ -55,21 +60,6 @@ def upgrade(data, source):
         if line.startswith(b"weights_bytes "):
             out.append(b"weights_crc32 %d" % zlib.crc32(weights[:size]))
     return b"\n".join(out) + b"\nend\n" + weights
-
-
-def read_header(data, source, what):
-    """Returns (header lines without the final 'end', offset of the payload)."""
-    lines = []
-    pos = 0
-    while True:
-        eol = data.find(b"\n", pos)
-        if eol < 0:
-            fail(f"{source}: truncated {what} (header not terminated)")
-        line = data[pos:eol]
-        pos = eol + 1
-        if line == b"end":
-            return lines, pos
-        lines.append(line)
 
 
 def upgrade_checkpoint(data, source):

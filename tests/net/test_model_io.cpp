@@ -189,15 +189,21 @@ TEST(ModelIo, CorruptWeightsAreCaughtByTheChecksumBeforeLibTorchSeesThem) {
   expectErrorContaining([&] { readModel(path); }, path, "model header has no 'weights_crc32'");
 }
 
+namespace {
+// A format-1 file is a format-2 file without the checksum line.
+std::string formatOneOf(const std::string& v2) {
+  std::string v1 = v2;
+  v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
+  return withoutHeaderLine(v1, "weights_crc32 ");
+}
+}  // namespace
+
 TEST(ModelIo, FormatOneIsRefusedAndTheUpgradeScriptConvertsIt) {
   const ModelInfo info = tinyInfo();
   SmacNet net(info.config);
   net->eval();
   const std::string v2 = serializeModel(net, info);
-  // A format-1 file is the same without the checksum line.
-  std::string v1 = v2;
-  v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
-  v1 = withoutHeaderLine(v1, "weights_crc32 ");
+  const std::string v1 = formatOneOf(v2);
   const std::string old_path = tempPath("format1.smac"), new_path = tempPath("format2.smac");
   spit(old_path, v1);
   expectErrorContaining([&] { readModel(old_path); }, old_path, "upgrade_model_format.py");
@@ -216,9 +222,7 @@ TEST(ModelIo, TheUpgradeScriptConvertsTheModelInsideACheckpoint) {
   SmacNet net(info.config);
   net->eval();
   const std::string v2 = serializeModel(net, info);
-  std::string v1 = v2;
-  v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
-  v1 = withoutHeaderLine(v1, "weights_crc32 ");
+  const std::string v1 = formatOneOf(v2);
   // The trainer's checkpoint layout: header, the model file, the optimizer archive.
   const std::string optim = std::string("optimizer\0bytes", 15);
   const auto checkpoint = [&](const std::string& model) {
