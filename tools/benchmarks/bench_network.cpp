@@ -8,8 +8,8 @@
 //                      labels as PanopticPipeline::segment.
 //   blocks/<preset>    one iteration = one forward pass observed block by block (time and
 //                      whether every block's input and output are channels_last).
-//   clsa/ops_vs_fused  one CLSA convolution (cpu preset) without gradients: LibTorch ops vs
-//                      the fused kernels the network uses at inference, alternating.
+//   clsa/ops_vs_fused/<preset>  one CLSA convolution without gradients: LibTorch ops vs
+//                      the fused kernel, alternating.
 //   conv3x3/<layout>   the layout reference: one 3x3 convolution 32 -> 32 at 64 x 2048.
 // After the runs, markdown tables give medians over the iterations (--runs=N, default 11).
 // Options: --model=PATH (cpu preset weights; default $PCL_SMAC_MODEL, then the shipped
@@ -274,18 +274,21 @@ void BM_Conv3x3(benchmark::State& state, bool channels_last) {
   }
 }
 
-// One CLSA convolution of the cpu preset (16 -> 16, cross K = 3) at 64 x 2048 without
-// gradients: the LibTorch-ops path (forwardOps) and the fused kernels (forward), timed
-// alternately within each iteration so that both see the same machine load.
-std::map<std::string, std::vector<double>> g_clsa;
+// One CLSA convolution (cross K = 3) at 64 x 2048 without gradients, of the cpu preset
+// (16 channels, MLP hidden 8) or the paper preset (32, 32): the LibTorch-ops path
+// (forwardOps) and the fused kernel (forward), timed alternately within each iteration
+// so that both see the same machine load.
+std::map<std::string, std::map<std::string, std::vector<double>>> g_clsa;
 
-void BM_ClsaPaths(benchmark::State& state) {
+void BM_ClsaPaths(benchmark::State& state, const std::string& preset) {
   torch::set_num_threads(g_threads);
   torch::manual_seed(1);
   torch::NoGradGuard no_grad;
-  ClsaConv clsa(16, 16, NeighbourhoodShape::Cross, 3, 8);
+  const NetConfig config = NetConfig::preset(preset);
+  const int channels = config.base_width;
+  ClsaConv clsa(channels, channels, NeighbourhoodShape::Cross, 3, config.clsa_hidden);
   clsa->eval();
-  const auto x = torch::randn({1, 16, 64, 2048}).contiguous(kCL);
+  const auto x = torch::randn({1, channels, 64, 2048}).contiguous(kCL);
   auto geometry = torch::randn({1, 5, 64, 2048}) * 10.0;
   geometry.select(1, 4).copy_((torch::rand({1, 64, 2048}) > 0.1).to(torch::kFloat));
   geometry = geometry.contiguous(kCL);
@@ -298,8 +301,8 @@ void BM_ClsaPaths(benchmark::State& state) {
     auto t1 = Clock::now();
     const auto b = clsa(x, geometry);
     auto t2 = Clock::now();
-    g_clsa["ops"].push_back(ms(t0, t1));
-    g_clsa["fused"].push_back(ms(t1, t2));
+    g_clsa[preset]["ops"].push_back(ms(t0, t1));
+    g_clsa[preset]["fused"].push_back(ms(t1, t2));
     max_diff = std::max(max_diff, static_cast<double>((a - b).abs().max().item<float>()));
   }
   state.counters["max_abs_diff"] = max_diff;
@@ -371,10 +374,13 @@ void printTables() {
     std::printf("\n## 3x3 convolution 32 -> 32 at 64 x 2048: NCHW %.1f ms, channels_last %.1f ms (%.1fx)\n", a, b,
                 b > 0 ? a / b : 0.0);
   }
-  if (g_clsa.count("ops")) {
-    const double a = median(g_clsa["ops"]), b = median(g_clsa["fused"]);
-    std::printf("\n## CLSA convolution 16 -> 16 (cross, K 3) at 64 x 2048, no gradients: LibTorch ops %.1f ms, "
-                "fused kernels %.1f ms (%.1fx), median of %d alternating runs\n", a, b, b > 0 ? a / b : 0.0, g_runs);
+  for (auto& [preset, v] : g_clsa) {
+    const NetConfig config = NetConfig::preset(preset);
+    const double a = median(v["ops"]), b = median(v["fused"]);
+    std::printf("\n## CLSA convolution of the %s preset (%d -> %d, MLP hidden %d, cross K 3) at 64 x 2048, no gradients: "
+                "LibTorch ops %.1f ms, fused kernel %.1f ms (%.2fx), median of %d alternating runs\n",
+                preset.c_str(), config.base_width, config.base_width, config.clsa_hidden, a, b, b > 0 ? a / b : 0.0,
+                g_runs);
   }
 }
 
@@ -402,7 +408,11 @@ int main(int argc, char** argv) {
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond);
     }
-    benchmark::RegisterBenchmark("clsa/ops_vs_fused", BM_ClsaPaths)->Iterations(g_runs)->UseRealTime()->Unit(benchmark::kMillisecond);
+    for (const std::string preset : {"cpu", "paper"})
+      benchmark::RegisterBenchmark(("clsa/ops_vs_fused/" + preset).c_str(), BM_ClsaPaths, preset)
+          ->Iterations(g_runs)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("conv3x3/nchw", BM_Conv3x3, false)->Iterations(g_runs)->UseRealTime()->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("conv3x3/channels_last", BM_Conv3x3, true)
         ->Iterations(g_runs)
