@@ -41,7 +41,7 @@ if(PCL_SMAC_NET_SOURCES)
   if(TARGET pcl_smac_sim)
     target_link_libraries(pcl_smac_net PUBLIC pcl_smac_sim)
   endif()
-  # The fused CLSA kernels' exp loop vectorises only when the compiler may assume that
+  # The fused CLSA kernel's exp loop vectorises only when the compiler may assume that
   # float compares and conversions do not trap (they do not: no FP exceptions are enabled).
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/net/clsa_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

@@ -106,6 +106,7 @@ torch::Tensor ClsaConvImpl::forward(const torch::Tensor& x, const torch::Tensor&
   if (torch::GradMode::is_enabled() || x.scalar_type() != torch::kFloat || geometry.scalar_type() != torch::kFloat ||
       !x.device().is_cpu() || !geometry.device().is_cpu())
     return forwardOps(x, geometry);
+  // The convolutions of mlp_ as the constructor builds it: conv, ReLU, conv, ReLU, conv.
   const auto conv = [&](std::size_t index) { return mlp_->ptr<torch::nn::Conv2dImpl>(index); };
   detail::ClsaMlpWeights w;
   w.w0 = conv(0)->weight.flatten(1);

@@ -1,4 +1,4 @@
-// Fused forward kernels of the CLSA convolution (see clsa_kernels.h).
+// The fused inference kernel of the CLSA convolution (see clsa_kernels.h).
 #include "clsa_kernels.h"
 
 #include <algorithm>
@@ -13,10 +13,26 @@ namespace pcl_smac::net::detail {
 namespace {
 constexpr auto kCL = at::MemoryFormat::ChannelsLast;
 
-torch::Tensor channelsLastFloat(const torch::Tensor& t, const char* what) {
+void requireFloatCpu4d(const torch::Tensor& t, const char* what) {
   if (t.dim() != 4 || t.scalar_type() != torch::kFloat || !t.device().is_cpu())
     throw Error(std::string("CLSA kernel: ") + what + " must be a 4-d float CPU tensor");
-  return t.contiguous(kCL);
+}
+
+/// One MLP layer over an image row in [channel][w] layout: result[o] = bias[o] +
+/// sum_k weight[o][k] * in[k], optionally ReLU; every inner loop runs over the W columns.
+void rowLayer(const float* in, int64_t in_ch, const float* weight, const float* bias, int64_t out_ch, int64_t W,
+              float* result, bool relu) {
+  for (int64_t o = 0; o < out_ch; ++o) {
+    float* __restrict__ r = result + o * W;
+    for (int64_t w = 0; w < W; ++w) r[w] = bias[o];
+    for (int64_t k = 0; k < in_ch; ++k) {
+      const float a = weight[o * in_ch + k];
+      const float* __restrict__ v = in + k * W;
+      for (int64_t w = 0; w < W; ++w) r[w] += a * v[w];
+    }
+    if (relu)
+      for (int64_t w = 0; w < W; ++w) r[w] = std::max(r[w], 0.0f);
+  }
 }
 /// exp(x) for x <= 0 (the softmax's shifted logits), to 2.4e-7 relative error (measured
 /// over [-87, 0]), in branch-free arithmetic that the compiler vectorises (std::exp is a
@@ -36,10 +52,10 @@ inline float expNonPositive(float x) {
 
 torch::Tensor clsaAttendFused(const torch::Tensor& x_in, const torch::Tensor& geometry_in, const ClsaMlpWeights& mlp,
                               const std::vector<std::pair<int, int>>& offsets, float clamp_metres) {
-  if (x_in.dim() != 4 || x_in.scalar_type() != torch::kFloat || !x_in.device().is_cpu())
-    throw Error("CLSA kernel: features must be a 4-d float CPU tensor");
-  const auto x = x_in.contiguous();  // NCHW: a channel's row is contiguous along w
-  const auto g = channelsLastFloat(geometry_in, "geometry");
+  requireFloatCpu4d(x_in, "features");
+  requireFloatCpu4d(geometry_in, "geometry");
+  const auto x = x_in.contiguous();             // NCHW: a channel's row is contiguous along w
+  const auto g = geometry_in.contiguous(kCL);   // a pixel's 5 geometry values are contiguous
   const int64_t B = x.size(0), C = x.size(1), H = x.size(2), W = x.size(3);
   const int64_t N = static_cast<int64_t>(offsets.size());
   if (g.size(0) != B || g.size(1) != 5 || g.size(2) != H || g.size(3) != W)
@@ -71,29 +87,15 @@ torch::Tensor clsaAttendFused(const torch::Tensor& x_in, const torch::Tensor& ge
             for (int k = 0; k < 5; ++k) geo[k * W + w] = 0.0f;
             continue;
           }
+          // The same relative geometry as relativeGeometry() in blocks.cpp (test_blocks checks).
           const float* n = gs + ((b * H + nh) * W + nw) * 5;
           const float both = c[4] * n[4];
           for (int k = 0; k < 4; ++k) geo[k * W + w] = std::clamp((n[k] - c[k]) * both, -clamp_metres, clamp_metres);
           geo[4 * W + w] = n[4];
         }
-        // The MLP, one output channel at a time over the whole row.
-        const auto layer = [W](const float* in, int64_t in_ch, const float* weight, const float* bias,
-                               int64_t out_ch, float* result, bool relu) {
-          for (int64_t o = 0; o < out_ch; ++o) {
-            float* __restrict__ r = result + o * W;
-            for (int64_t w = 0; w < W; ++w) r[w] = bias[o];
-            for (int64_t k = 0; k < in_ch; ++k) {
-              const float a = weight[o * in_ch + k];
-              const float* __restrict__ v = in + k * W;
-              for (int64_t w = 0; w < W; ++w) r[w] += a * v[w];
-            }
-            if (relu)
-              for (int64_t w = 0; w < W; ++w) r[w] = std::max(r[w], 0.0f);
-          }
-        };
-        layer(geo.data(), 5, W0, B0, K, h1.data(), true);
-        layer(h1.data(), K, W1, B1, K, h2.data(), true);
-        layer(h2.data(), K, W2, B2, C, logits.data() + i * C * W, false);
+        rowLayer(geo.data(), 5, W0, B0, K, W, h1.data(), true);
+        rowLayer(h1.data(), K, W1, B1, K, W, h2.data(), true);
+        rowLayer(h2.data(), K, W2, B2, C, W, logits.data() + i * C * W, false);
       }
       // Softmax over the neighbours per (channel, w), then the attended sum of the features.
       float* __restrict__ mx = m.data();

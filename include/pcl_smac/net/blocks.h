@@ -46,8 +46,8 @@ class ClsaConvImpl : public torch::nn::Module {
  public:
   ClsaConvImpl(int in, int out, NeighbourhoodShape shape, int kernel, int hidden);
   /// x: B x in x H x W; geometry: B x 5 x H x W (raw metres). Returns B x out x H x W.
-  /// With gradients enabled this is forwardOps(); without (inference, validation) fused
-  /// kernels compute the same values in one pass each (docs/network.md, "Speed").
+  /// With gradients enabled this is forwardOps(); without (inference, validation) one fused
+  /// CPU kernel computes the same values row by row (docs/network.md, CLSA convolution).
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& geometry);
   /// The differentiable path: LibTorch operations, one per neighbour and step.
   torch::Tensor forwardOps(const torch::Tensor& x, const torch::Tensor& geometry);
