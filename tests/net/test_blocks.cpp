@@ -50,7 +50,7 @@ TEST(Blocks, ClsaFusedInferenceEqualsTheDifferentiableOps) {
       EXPECT_TRUE(fused.is_contiguous(kCL));
       EXPECT_LT((fused - reference).abs().max().item<float>(), 1e-5f)
           << "shape " << static_cast<int>(shape) << " kernel " << kernel;
-      // And on a plain NCHW input (the kernels make their own channels_last copies).
+      // And on plain NCHW tensors (the kernel makes the layouts it needs).
       torch::NoGradGuard no_grad;
       EXPECT_LT((clsa(x.contiguous(), geometry.contiguous()) - reference).abs().max().item<float>(), 1e-5f);
     }

@@ -196,6 +196,12 @@ std::string formatOneOf(const std::string& v2) {
   v1.replace(0, v1.find('\n'), "pcl_smac-model 1");
   return withoutHeaderLine(v1, "weights_crc32 ");
 }
+
+// Exit status of scripts/upgrade_model_format.py IN OUT (its error messages silenced when `quiet`).
+int runUpgradeScript(const std::string& in, const std::string& out, bool quiet = false) {
+  const std::string script = std::string(PCL_SMAC_SOURCE_DIR) + "/scripts/upgrade_model_format.py";
+  return std::system(("python3 '" + script + "' '" + in + "' '" + out + "'" + (quiet ? " 2>/dev/null" : "")).c_str());
+}
 }  // namespace
 
 TEST(ModelIo, FormatOneIsRefusedAndTheUpgradeScriptConvertsIt) {
@@ -207,13 +213,12 @@ TEST(ModelIo, FormatOneIsRefusedAndTheUpgradeScriptConvertsIt) {
   const std::string old_path = tempPath("format1.smac"), new_path = tempPath("format2.smac");
   spit(old_path, v1);
   expectErrorContaining([&] { readModel(old_path); }, old_path, "upgrade_model_format.py");
-  const std::string script = std::string(PCL_SMAC_SOURCE_DIR) + "/scripts/upgrade_model_format.py";
-  ASSERT_EQ(std::system(("python3 '" + script + "' '" + old_path + "' '" + new_path + "'").c_str()), 0);
+  ASSERT_EQ(runUpgradeScript(old_path, new_path), 0);
   EXPECT_EQ(slurp(new_path), v2);  // the very bytes the library writes
   EXPECT_EQ(slurp(old_path), v1);  // input untouched
   // Converting a format-2 file, or onto the input, is refused.
-  EXPECT_NE(std::system(("python3 '" + script + "' '" + new_path + "' '" + old_path + ".x' 2>/dev/null").c_str()), 0);
-  EXPECT_NE(std::system(("python3 '" + script + "' '" + old_path + "' '" + old_path + "' 2>/dev/null").c_str()), 0);
+  EXPECT_NE(runUpgradeScript(new_path, old_path + ".x", true), 0);
+  EXPECT_NE(runUpgradeScript(old_path, old_path, true), 0);
   EXPECT_EQ(slurp(old_path), v1);
 }
 
@@ -231,14 +236,13 @@ TEST(ModelIo, TheUpgradeScriptConvertsTheModelInsideACheckpoint) {
   };
   const std::string old_path = tempPath("format1.ckpt"), new_path = tempPath("format2.ckpt");
   spit(old_path, checkpoint(v1));
-  const std::string script = std::string(PCL_SMAC_SOURCE_DIR) + "/scripts/upgrade_model_format.py";
-  ASSERT_EQ(std::system(("python3 '" + script + "' '" + old_path + "' '" + new_path + "'").c_str()), 0);
+  ASSERT_EQ(runUpgradeScript(old_path, new_path), 0);
   EXPECT_EQ(slurp(new_path), checkpoint(v2));  // model converted, sizes updated, the rest as it was
   EXPECT_EQ(slurp(old_path), checkpoint(v1));
   // A checkpoint cut inside its optimizer state is refused.
   const std::string cut = checkpoint(v1).substr(0, checkpoint(v1).size() - 4);
   spit(old_path, cut);
-  EXPECT_NE(std::system(("python3 '" + script + "' '" + old_path + "' '" + new_path + ".x' 2>/dev/null").c_str()), 0);
+  EXPECT_NE(runUpgradeScript(old_path, new_path + ".x", true), 0);
   EXPECT_FALSE(std::filesystem::exists(new_path + ".x"));
 }
 
