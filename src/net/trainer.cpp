@@ -53,6 +53,8 @@ Trainer::Trainer(TrainOptions options, ClassConfig classes, ScanSource source, s
   if (opt_.batch < 1) throw Error("training: batch size must be at least 1");
   if (opt_.crop_width < 0 || opt_.crop_width > opt_.sensor.width)
     throw Error("training: crop width must be in [0, " + std::to_string(opt_.sensor.width) + "]");
+  if (!(opt_.class_crop_share >= 0 && opt_.class_crop_share <= 1))
+    throw Error("training: class-balanced crop share must be in [0, 1]");
   if (opt_.scan_reuse < 1) throw Error("training: scan reuse must be at least 1");
   if (opt_.out_dir.empty()) throw Error("training: no output directory");
   opt_.net.num_classes = classes_.numClasses();
@@ -110,8 +112,7 @@ Batch Trainer::makeBatch(int step) {
     const RangeImage image = projection_.project(scan.cloud);
     TrainingExample ex = makeExample(image, scan, classes_);
     if (opt_.crop_width > 0 && opt_.crop_width < ex.width) {
-      std::uniform_int_distribution<int> col(0, ex.width - opt_.crop_width);
-      ex = cropColumns(ex, col(rng), opt_.crop_width);
+      ex = cropColumns(ex, chooseCropColumn(ex, opt_.crop_width, opt_.class_crop_share, rng), opt_.crop_width);
     }
     examples.push_back(std::move(ex));
   }

@@ -1,6 +1,8 @@
 #include "pcl_smac/net/training_data.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <unordered_map>
 
 #include "pcl_smac/core/error.h"
@@ -104,6 +106,27 @@ TrainingExample makeExample(const RangeImage& image, const LabeledScan& scan, co
     }
   }
   return ex;
+}
+
+int chooseCropColumn(const TrainingExample& ex, int width, double class_share, std::mt19937_64& rng) {
+  if (width <= 0 || width > ex.width)
+    throw Error("crop width " + std::to_string(width) + " does not fit in an image of width " +
+                std::to_string(ex.width));
+  const int last = ex.width - width;
+  if (class_share > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < class_share) {
+    std::map<std::int64_t, std::vector<int>> columns;  // class -> columns of its pixels (ordered: deterministic)
+    for (std::size_t i = 0; i < ex.semantic.size(); ++i)
+      if (ex.semantic[i] > 0) columns[ex.semantic[i]].push_back(static_cast<int>(i % ex.width));
+    if (!columns.empty()) {
+      auto cls = columns.begin();
+      std::advance(cls, std::uniform_int_distribution<std::size_t>(0, columns.size() - 1)(rng));
+      const auto& cols = cls->second;
+      const int centre = cols[std::uniform_int_distribution<std::size_t>(0, cols.size() - 1)(rng)];
+      const int shift = std::uniform_int_distribution<int>(-width / 4, width / 4)(rng);
+      return std::clamp(centre - width / 2 + shift, 0, last);
+    }
+  }
+  return std::uniform_int_distribution<int>(0, last)(rng);
 }
 
 TrainingExample cropColumns(const TrainingExample& ex, int col0, int width) {

@@ -118,3 +118,66 @@ TEST(Training, LearningRateSchedule) {
   EXPECT_NEAR(learningRate(o, 600), 0.01 * (0.01 + 0.99 * 0.5), 1e-9);
   EXPECT_NEAR(learningRate(o, 1100), 0.0001, 1e-12);
 }
+
+namespace {
+// A 2 x 100 example: class 1 (road) in every pixel of row 0 and class 7 in one pixel at
+// column 90 of row 1; nothing else labelled.
+TrainingExample rareClassExample() {
+  TrainingExample ex;
+  ex.height = 2;
+  ex.width = 100;
+  ex.semantic.assign(200, 0);
+  for (int c = 0; c < 100; ++c) ex.semantic[c] = 1;
+  ex.semantic[100 + 90] = 7;
+  return ex;
+}
+
+double shareContaining(const TrainingExample& ex, int column, int width, double class_share) {
+  std::mt19937_64 rng(11);
+  int hits = 0;
+  const int draws = 400;
+  for (int i = 0; i < draws; ++i) {
+    const int c0 = chooseCropColumn(ex, width, class_share, rng);
+    EXPECT_GE(c0, 0);
+    EXPECT_LE(c0, ex.width - width);
+    if (c0 <= column && column < c0 + width) ++hits;
+  }
+  return static_cast<double>(hits) / draws;
+}
+}  // namespace
+
+TEST(TrainingData, ClassBalancedCropsSeeTheRareClassAsOftenAsTheCommonOne) {
+  const TrainingExample ex = rareClassExample();
+  // Uniform crops of 20 columns contain column 90 with probability 20 / 81; class-balanced
+  // crops pick class 7 half the time and then always contain it.
+  const double uniform = shareContaining(ex, 90, 20, 0.0);
+  const double balanced = shareContaining(ex, 90, 20, 1.0);
+  EXPECT_LT(uniform, 0.35);
+  EXPECT_GT(balanced, 0.5);
+  // At the image's edges the crop is clamped into the image.
+  TrainingExample edge = rareClassExample();
+  edge.semantic[100 + 90] = 0;
+  edge.semantic[100 + 99] = 7;
+  EXPECT_GT(shareContaining(edge, 99, 20, 1.0), 0.5);
+}
+
+TEST(TrainingData, PlainCropsDrawOneNumberAsBefore) {
+  // With share 0 the column is the one std::uniform_int_distribution gives, so runs and
+  // checkpoints made before the option existed resume identically.
+  const TrainingExample ex = rareClassExample();
+  std::mt19937_64 a(5), b(5);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(chooseCropColumn(ex, 30, 0.0, a), std::uniform_int_distribution<int>(0, 70)(b));
+  EXPECT_EQ(a(), b());
+}
+
+TEST(TrainingData, ClassBalancedCropsOfAnUnlabelledImageAreUniform) {
+  TrainingExample ex = rareClassExample();
+  std::fill(ex.semantic.begin(), ex.semantic.end(), 0);
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 50; ++i) {
+    const int c0 = chooseCropColumn(ex, 100, 1.0, rng);
+    EXPECT_EQ(c0, 0);
+  }
+  EXPECT_THROW(chooseCropColumn(ex, 101, 0.5, rng), Error);
+  EXPECT_THROW(chooseCropColumn(ex, 0, 0.5, rng), Error);
+}

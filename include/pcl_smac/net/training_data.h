@@ -59,6 +59,13 @@ TrainingExample makeExample(const RangeImage& image, const LabeledScan& scan, co
 /// Columns [col0, col0 + width) of an example; instances are renumbered to those present.
 TrainingExample cropColumns(const TrainingExample& example, int col0, int width);
 
+/// First column of a training crop of `width` columns. With probability `class_share` the
+/// crop is centred (with a random shift of up to a quarter of the width) on a random pixel
+/// of one class drawn uniformly from the classes present in the example (class-balanced
+/// crops: a rare class is then seen as often as road); otherwise uniform over all valid
+/// columns. `class_share` = 0 draws exactly one number from `rng`, as plain random crops do.
+int chooseCropColumn(const TrainingExample& example, int width, double class_share, std::mt19937_64& rng);
+
 /// A batch of examples of equal size as tensors (channels_last where 4-D).
 struct Batch {
   torch::Tensor input;      ///< B x 6 x H x W
