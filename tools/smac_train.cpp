@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -15,6 +16,7 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
+#include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/dataset.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io.h"
@@ -29,6 +31,20 @@ namespace po = boost::program_options;
 using namespace pcl_smac;
 
 namespace {
+// One line per invocation of a run directory ("from step N: command"): the model files'
+// note_command keeps the first one only (a resume must write the same bytes as an
+// uninterrupted run), so the history of resumes and schedule changes lives here.
+void appendInvocation(const std::string& path, int step, const std::string& command) {
+  std::string text;
+  if (std::filesystem::exists(path)) {
+    std::ifstream in(path, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+    if (!in.good() && !in.eof()) throw pcl_smac::Error(path + ": cannot read");
+  }
+  text += "from step " + std::to_string(step) + ": " + command + "\n";
+  pcl_smac::writeFileAtomic(path, text.data(), text.size());
+}
+
 
 // Validation seeds start here; training draws seeds 1 .. steps*batch/reuse (far below).
 constexpr std::uint64_t kValidationSeedBase = 1000000000ULL;
@@ -167,6 +183,7 @@ int main(int argc, char** argv) {
     } else if (trainer.resume()) {
       throw fileError(out, "already holds a checkpoint; pass --resume or choose another --out");
     }
+    appendInvocation(out + "/invocations.txt", trainer.step(), o.notes["command"]);
     std::fprintf(stderr, "network: %s, %lld parameters; %d steps of %d x %d x %d crops\n", o.net.describe().c_str(),
                  static_cast<long long>(net::parameterCount(*trainer.network())), o.steps, o.batch, o.sensor.height,
                  o.crop_width ? o.crop_width : o.sensor.width);

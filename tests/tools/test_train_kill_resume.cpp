@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -172,4 +173,11 @@ TEST(SmacTrainKillResume, ResumingAFinishedRunKeepsItsBytes) {
   EXPECT_NE(r2.output.find("resumed at step 4"), std::string::npos) << r2.output;
   EXPECT_TRUE(ckpt == bytesOf(run + "/checkpoint.ckpt"));
   EXPECT_TRUE(model == bytesOf(run + "/final.smac"));
+  // Each invocation is on record with the step it started from.
+  const std::string history = bytesOf(run + "/invocations.txt");
+  EXPECT_EQ(history.find("from step 0: " + kTrain + " --out " + run + " --steps 4 "), 0u) << history;
+  const auto second = history.find("\nfrom step 4: " + kTrain);
+  ASSERT_NE(second, std::string::npos) << history;
+  EXPECT_NE(history.find("--resume\n", second), std::string::npos) << history;
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 2) << history;
 }
