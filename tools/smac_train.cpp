@@ -183,7 +183,14 @@ int main(int argc, char** argv) {
     } else if (trainer.resume()) {
       throw fileError(out, "already holds a checkpoint; pass --resume or choose another --out");
     }
-    appendInvocation(out + "/invocations.txt", trainer.step(), o.notes["command"]);
+    // On record once this invocation has written something (its first checkpoint, or the end
+    // of a run that had nothing left to do), so a run that fails on its data leaves nothing.
+    const int start_step = trainer.step();
+    bool recorded = false;
+    const auto record = [&] {
+      if (!recorded) appendInvocation(out + "/invocations.txt", start_step, o.notes["command"]);
+      recorded = true;
+    };
     std::fprintf(stderr, "network: %s, %lld parameters; %d steps of %d x %d x %d crops\n", o.net.describe().c_str(),
                  static_cast<long long>(net::parameterCount(*trainer.network())), o.steps, o.batch, o.sensor.height,
                  o.crop_width ? o.crop_width : o.sensor.width);
@@ -201,7 +208,9 @@ int main(int argc, char** argv) {
     cb.on_validation = [&](int step, const PanopticResults& s, bool best) {
       std::fprintf(stderr, "\nstep %d validation: %s%s\n", step, formatScores(s).c_str(), best ? "  (best)" : "");
     };
+    cb.on_checkpoint = [&](int, const std::string&) { record(); };
     trainer.run(cb);
+    record();
     bar.finish();
     net::writeTrainingPlot(out + "/curves.png", trainer.csvRows());
     std::printf("wrote %s/final.smac%s, %s/log.csv, %s/curves.png\n", out.c_str(),
