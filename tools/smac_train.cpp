@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
         ("steps", po::value(&o.steps)->default_value(4000), "optimisation steps")
         ("batch", po::value(&o.batch)->default_value(2), "crops per step")
         ("crop", po::value(&o.crop_width)->default_value(512), "crop width in columns (0 = full image)")
-        ("class-crops", po::value(&o.class_crop_share)->default_value(0.0),
+        ("class-crops", po::value(&o.class_crop_share)->default_value(0.5),
          "share of crops centred on a pixel of a class drawn uniformly from those present (0-1)")
         ("scan-reuse", po::value(&o.scan_reuse)->default_value(4), "crops taken from each scan")
         ("lr", po::value(&o.lr)->default_value(0.01), "peak learning rate (SGD, momentum 0.9)")

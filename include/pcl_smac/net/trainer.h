@@ -36,7 +36,7 @@ struct TrainOptions {
   int steps = 4000;
   int batch = 2;
   int crop_width = 512;          ///< random column crops (0 = full width)
-  double class_crop_share = 0;   ///< share of crops centred on a class drawn uniformly (chooseCropColumn)
+  double class_crop_share = 0.5; ///< share of crops centred on a class drawn uniformly (chooseCropColumn); 0 = uniform
   int scan_reuse = 4;            ///< crops drawn from each scan before the next one
   double lr = 0.01, momentum = 0.9, weight_decay = 1e-5;
   int warmup_steps = 100;        ///< linear warm-up, then cosine decay to lr * final_lr_ratio
