@@ -114,14 +114,17 @@ int chooseCropColumn(const TrainingExample& ex, int width, double class_share, s
                 std::to_string(ex.width));
   const int last = ex.width - width;
   if (class_share > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < class_share) {
-    std::map<std::int64_t, std::vector<int>> columns;  // class -> columns of its pixels (ordered: deterministic)
-    for (std::size_t i = 0; i < ex.semantic.size(); ++i)
-      if (ex.semantic[i] > 0) columns[ex.semantic[i]].push_back(static_cast<int>(i % ex.width));
-    if (!columns.empty()) {
-      auto cls = columns.begin();
-      std::advance(cls, std::uniform_int_distribution<std::size_t>(0, columns.size() - 1)(rng));
-      const auto& cols = cls->second;
-      const int centre = cols[std::uniform_int_distribution<std::size_t>(0, cols.size() - 1)(rng)];
+    std::map<std::int64_t, std::size_t> count;  // pixels per present class, in class order (deterministic)
+    for (const std::int64_t c : ex.semantic)
+      if (c > 0) ++count[c];
+    if (!count.empty()) {
+      auto cls = count.begin();
+      std::advance(cls, std::uniform_int_distribution<std::size_t>(0, count.size() - 1)(rng));
+      // The k-th pixel of that class in row-major order.
+      std::size_t k = std::uniform_int_distribution<std::size_t>(0, cls->second - 1)(rng), i = 0;
+      for (;; ++i)
+        if (ex.semantic[i] == cls->first && k-- == 0) break;
+      const int centre = static_cast<int>(i % static_cast<std::size_t>(ex.width));
       const int shift = std::uniform_int_distribution<int>(-width / 4, width / 4)(rng);
       return std::clamp(centre - width / 2 + shift, 0, last);
     }
