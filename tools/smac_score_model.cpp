@@ -2,7 +2,9 @@
 // voting) and the project's evaluator, on held-out simulated scans (seeds disjoint from
 // training's) and/or the labelled scans of a SemanticKITTI directory.
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <optional>
 
 #include <boost/program_options.hpp>
@@ -34,7 +36,7 @@ void print(const char* what, const PanopticResults& r) {
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_score_model", [&]() {
-    std::string model, kitti;
+    std::string model, kitti, params_file;
     int sim_scans = 0, threads = 2;
     unsigned long long seed0 = 2000000000ULL;
     float bfs_radius = -1;
@@ -45,8 +47,9 @@ int main(int argc, char** argv) {
         ("sim", po::value(&sim_scans)->default_value(0), "number of held-out simulated scans")
         ("sim-seed", po::value(&seed0)->default_value(2000000000ULL), "first simulator seed (training uses 1..1e9, its validation 1e9..)")
         ("kitti", po::value(&kitti), "SemanticKITTI root: score every labelled scan")
-        ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "BFS radius (default: the model's)")
+        ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "one BFS radius for every class (default: the pipeline's per-class radii, the model's for the rest)")
         ("knn", po::value(&use_knn)->default_value(true), "KNN label transfer to points (else pixel lookup)")
+        ("params", po::value(&params_file), "pipeline parameters YAML (PanopticParams keys), applied last")
         ("threads", po::value(&threads)->default_value(2), "LibTorch threads");
     po::positional_options_description pos;
     pos.add("model", 1);
@@ -63,10 +66,19 @@ int main(int argc, char** argv) {
     params.instance.cell_size = static_cast<float>(info.sma.cell_size);
     params.instance.sma_kernel = info.sma.kernel;
     params.instance.bfs_radius = bfs_radius > 0 ? bfs_radius : static_cast<float>(info.bfs_radius);
+    if (bfs_radius > 0) params.bfs_radius_by_class.clear();  // one radius asked for: for every class
     params.use_knn = use_knn;
+    if (!params_file.empty()) {
+      std::ifstream in(params_file);
+      if (!in) throw fileError(params_file, "cannot open the pipeline parameters file");
+      std::stringstream text;
+      text << in.rdbuf();
+      params = PanopticParams::parse(text.str(), params_file, params);
+    }
     const PanopticPipeline pipeline(backend, classes, params, info.sensor);
     std::printf("model %s: %s; BFS radius %.2f m\n", model.c_str(), info.config.describe().c_str(),
                 params.instance.bfs_radius);
+    for (const auto& [name, r] : params.bfs_radius_by_class) std::printf("  BFS radius of %s: %.2f m\n", name.c_str(), r);
     if (sim_scans > 0) {
 #ifdef PCL_SMAC_HAVE_SIM
       sim::SimulatorParams sp;

@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
         ("width", po::value(&width)->default_value(0), "override the base width of the preset")
         ("clsa-shape", po::value(&shape)->default_value("cross"), "cross, diamond, square, square-dilated")
         ("sensor", po::value(&sensor_name)->default_value("hdl64"), "sensor preset or YAML")
-        ("bfs-radius", po::value(&o.bfs_radius)->default_value(0.75), "BFS radius on SMA's output (validation), m")
+        ("bfs-radius", po::value(&o.bfs_radius)->default_value(0.75), "one BFS radius for every class in validation, m (default: the pipeline's per-class radii)")
         ("checkpoint-every", po::value(&o.checkpoint_every)->default_value(200), "steps between checkpoints")
         ("validate-every", po::value(&o.validate_every)->default_value(500), "steps between validations (0: end)")
         ("val-scans", po::value(&val_scans)->default_value(20), "held-out scans for validation")
@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
     if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
       throw fileError(out, "exists and is not a directory; --out names the run directory");
     o.out_dir = out;
+    if (!(*vm)["bfs-radius"].defaulted()) o.bfs_radius_by_class.clear();  // one radius asked for
     o.net = net::NetConfig::preset(preset);
     if (width > 0) o.net.base_width = width;
     o.net.clsa_shape = net::parseNeighbourhoodShape(shape);

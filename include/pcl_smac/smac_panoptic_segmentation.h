@@ -14,6 +14,7 @@
 ///   seg.segment(labels);
 /// \endcode
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,9 +75,22 @@ class SMACPanopticSegmentation : public PCLBase<PointT> {
   /// SMA kernel size K. Default 7 (paper).
   void setKernelSize(int k) { params_.instance.sma_kernel = k; invalidate(); }
   int getKernelSize() const { return params_.instance.sma_kernel; }
-  /// BFS radius r in metres. Default 0.75.
-  void setBfsRadius(float r) { params_.instance.bfs_radius = r; invalidate(); }
+  /// One BFS radius r in metres for every class (clears the per-class radii). Without a
+  /// call, each thing class has its own (getBfsRadiusByClass()); 0.75 for any other.
+  void setBfsRadius(float r) {
+    params_.instance.bfs_radius = r;
+    params_.bfs_radius_by_class.clear();
+    invalidate();
+  }
   float getBfsRadius() const { return params_.instance.bfs_radius; }
+  /// BFS radius per thing class by name (e.g. {{"car", 1.0f}, {"person", 0.3f}}); the
+  /// classes not listed use getBfsRadius(). Default: PanopticParams::defaultBfsRadiusByClass().
+  /// An unknown name makes segment() fail naming it.
+  void setBfsRadiusByClass(const std::map<std::string, float>& radii) {
+    params_.bfs_radius_by_class = radii;
+    invalidate();
+  }
+  const std::map<std::string, float>& getBfsRadiusByClass() const { return params_.bfs_radius_by_class; }
   /// Most occupied BEV cells a scan may produce (smac / bfs backends); segment() fails
   /// with PCL_ERROR naming both counts beyond it. Default 2^20; 0 = no limit.
   void setMaxBevCells(std::size_t n) { params_.instance.max_bev_cells = n; invalidate(); }

@@ -46,9 +46,30 @@ std::vector<std::uint32_t> renumberByFirstIndex(const std::vector<int>& labels) 
 
 namespace {
 
-// Cell ids from BFS over per-cell positions, spread to the points.
-std::vector<std::uint32_t> cellsToPoints(const BevGrid& grid, const std::vector<float>& cell_xy, float radius) {
-  const std::vector<std::uint32_t> cell_ids = radiusBfsComponents(cell_xy, radius);
+// BFS radius of every cell: that of the majority class of its points (ties: the smaller
+// train id), `radius` for classes without their own.
+std::vector<float> cellRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
+                             const std::map<int, float>& by_class) {
+  std::vector<std::map<int, int>> votes(grid.cellCount());
+  for (std::size_t i = 0; i < grid.itemCount(); ++i)
+    if (grid.pointCell(i) >= 0) ++votes[static_cast<std::size_t>(grid.pointCell(i))][semantic[i]];
+  std::vector<float> radii(grid.cellCount(), radius);
+  for (std::size_t c = 0; c < votes.size(); ++c) {
+    int best = -1, best_n = 0;
+    for (const auto& [cls, n] : votes[c])
+      if (n > best_n) best = cls, best_n = n;
+    const auto it = by_class.find(best);
+    if (it != by_class.end()) radii[c] = it->second;
+  }
+  return radii;
+}
+
+// Cell ids from BFS over per-cell positions (one radius, or one per class), spread to the points.
+std::vector<std::uint32_t> cellsToPoints(const BevGrid& grid, const std::vector<float>& cell_xy, float radius,
+                                         const std::vector<int>& semantic, const std::map<int, float>& by_class) {
+  const std::vector<std::uint32_t> cell_ids =
+      by_class.empty() ? radiusBfsComponents(cell_xy, radius)
+                       : radiusBfsComponents(cell_xy, cellRadii(grid, semantic, radius, by_class));
   std::vector<int> point_ids(grid.itemCount(), -1);
   for (std::size_t i = 0; i < point_ids.size(); ++i)
     if (grid.pointCell(i) >= 0) point_ids[i] = static_cast<int>(cell_ids[grid.pointCell(i)]);
@@ -76,7 +97,7 @@ void checkFinite(const ForegroundPoints& points, const char* who) {
 std::vector<std::uint32_t> BfsBackend::cluster(const ForegroundPoints& points, const SmaAttention&) const {
   points.validate();
   const BevGrid grid(points.shifted_xy, cell_size_, {}, 0, max_cells_);
-  return cellsToPoints(grid, grid.meanPositions(), radius_);
+  return cellsToPoints(grid, grid.meanPositions(), radius_, points.semantic, radius_by_class_);
 }
 
 std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, const SmaAttention& attention) const {
@@ -85,7 +106,7 @@ std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, 
   const std::vector<float> logits =
       attention ? attention(grid.meanFeatureMatrix(), grid.cellCount()) : std::vector<float>();
   const std::vector<float> attended = sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_});
-  return cellsToPoints(grid, attended, radius_);
+  return cellsToPoints(grid, attended, radius_, points.semantic, radius_by_class_);
 }
 
 std::vector<std::uint32_t> HdbscanBackend::cluster(const ForegroundPoints& points, const SmaAttention&) const {
@@ -128,18 +149,27 @@ std::unique_ptr<InstanceBackend> makeInstanceBackend(const InstanceParams& p) {
   if (!(p.cell_size > 0.0f)) throw Error("instance backend: cell size must be positive");
   if (!(p.bfs_radius > 0.0f)) throw Error("instance backend: BFS radius must be positive");
   if (p.backend == "smac" || p.backend == "bfs") {
-    if (!(p.bfs_radius <= InstanceParams::kMaxBfsRadiusInCells * p.cell_size))
-      throw Error("instance backend: BFS radius " + std::to_string(p.bfs_radius) + " m is more than " +
-                  std::to_string(static_cast<int>(InstanceParams::kMaxBfsRadiusInCells)) + " cells of " +
-                  std::to_string(p.cell_size) + " m");
+    std::vector<float> radii{p.bfs_radius};
+    for (const auto& [cls, r] : p.bfs_radius_by_class) {
+      if (!(r > 0.0f) || !std::isfinite(r))
+        throw Error("instance backend: BFS radius of class " + std::to_string(cls) + " must be positive");
+      radii.push_back(r);
+    }
+    for (const float r : radii)
+      if (!(r <= InstanceParams::kMaxBfsRadiusInCells * p.cell_size))
+        throw Error("instance backend: BFS radius " + std::to_string(r) + " m is more than " +
+                    std::to_string(static_cast<int>(InstanceParams::kMaxBfsRadiusInCells)) + " cells of " +
+                    std::to_string(p.cell_size) + " m");
   }
   if (p.backend == "smac") {
     if (p.sma_kernel < 1 || p.sma_kernel > InstanceParams::kMaxSmaKernel)
       throw Error("instance backend: SMA kernel size must be in [1, " + std::to_string(InstanceParams::kMaxSmaKernel) +
                   "], got " + std::to_string(p.sma_kernel));
-    return std::make_unique<SmacBackend>(p.cell_size, p.sma_kernel, p.bfs_radius, p.max_bev_cells);
+    return std::make_unique<SmacBackend>(p.cell_size, p.sma_kernel, p.bfs_radius, p.max_bev_cells,
+                                         p.bfs_radius_by_class);
   }
-  if (p.backend == "bfs") return std::make_unique<BfsBackend>(p.cell_size, p.bfs_radius, p.max_bev_cells);
+  if (p.backend == "bfs")
+    return std::make_unique<BfsBackend>(p.cell_size, p.bfs_radius, p.max_bev_cells, p.bfs_radius_by_class);
   if (p.backend == "hdbscan") {
     if (p.hdbscan.min_cluster_size < 2) throw Error("instance backend: HDBSCAN min_cluster_size must be >= 2");
     return std::make_unique<HdbscanBackend>(p.hdbscan, p.cluster_in_3d);

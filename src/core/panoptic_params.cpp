@@ -32,6 +32,11 @@ void readSection(const YAML::Node& node, const std::string& section, const std::
 
 }  // namespace
 
+std::map<std::string, float> PanopticParams::defaultBfsRadiusByClass() {
+  return {{"car", 1.0f},        {"truck", 1.5f},        {"other-vehicle", 1.25f}, {"motorcycle", 0.6f},
+          {"motorcyclist", 0.6f}, {"bicycle", 0.5f}, {"bicyclist", 0.5f},       {"person", 0.3f}};
+}
+
 PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::string& source,
                                      const PanopticParams& base) {
   YAML::Node root;
@@ -43,6 +48,8 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
   PanopticParams p = base;
   if (!root || root.IsNull()) return p;
   if (!root.IsMap()) throw fileError(source, "not a YAML mapping");
+  // One radius asked for, none per class: that radius for every class.
+  if (root["bfs_radius"] && !root["bfs_radius_by_class"]) p.bfs_radius_by_class.clear();
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
@@ -50,6 +57,13 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
     else if (key == "cell_size") readInto(v, key, p.instance.cell_size, source);
     else if (key == "sma_kernel") readInto(v, key, p.instance.sma_kernel, source);
     else if (key == "bfs_radius") readInto(v, key, p.instance.bfs_radius, source);
+    else if (key == "bfs_radius_by_class") {
+      p.bfs_radius_by_class.clear();
+      readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
+        readInto(n, key + "." + k, p.bfs_radius_by_class[k], source);
+        return true;
+      });
+    }
     else if (key == "max_bev_cells") {
       long long cells = 0;  // read signed: yaml-cpp may wrap "-5" into a huge unsigned value
       readInto(v, key, cells, source);

@@ -121,6 +121,21 @@ std::vector<std::uint32_t> encodeLabels(const PointLabels& labels, const ClassCo
   return out;
 }
 
+InstanceParams resolveInstanceParams(const PanopticParams& params, const ClassConfig& classes) {
+  InstanceParams p = params.instance;
+  for (const auto& [name, radius] : params.bfs_radius_by_class) {
+    int id = -1;
+    std::string things;
+    for (const int t : classes.thingIds()) {
+      if (classes.trainName(t) == name) id = t;
+      things += (things.empty() ? "" : ", ") + classes.trainName(t);
+    }
+    if (id < 0) throw Error("bfs_radius_by_class: '" + name + "' is not a thing class (thing classes: " + things + ")");
+    p.bfs_radius_by_class[id] = radius;
+  }
+  return p;
+}
+
 PanopticPipeline::PanopticPipeline(std::shared_ptr<SemanticBackend> backend, ClassConfig classes,
                                    PanopticParams params)
     : PanopticPipeline(backend, std::move(classes), std::move(params),
@@ -132,7 +147,7 @@ PanopticPipeline::PanopticPipeline(std::shared_ptr<SemanticBackend> backend, Cla
       classes_(std::move(classes)),
       params_(std::move(params)),
       projection_(sensor),
-      instances_(makeInstanceBackend(params_.instance)) {
+      instances_(makeInstanceBackend(resolveInstanceParams(params_, classes_))) {
   if (!backend_) throw Error("PanopticPipeline: no semantic backend");
 }
 

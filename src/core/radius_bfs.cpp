@@ -16,7 +16,18 @@ inline std::uint64_t bucketKey(std::int64_t bx, std::int64_t by) {
 
 std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, float radius) {
   if (!(radius > 0.0f) || !std::isfinite(radius)) throw Error("BFS: radius must be positive");
+  return radiusBfsComponents(xy, std::vector<float>(xy.size() / 2, radius));
+}
+
+std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, const std::vector<float>& radii) {
   const std::size_t n = xy.size() / 2;
+  if (radii.size() != n)
+    throw Error("BFS: " + std::to_string(radii.size()) + " radii for " + std::to_string(n) + " positions");
+  float radius = 0.0f;
+  for (const float r : radii) {
+    if (!(r > 0.0f) || !std::isfinite(r)) throw Error("BFS: radius must be positive");
+    radius = std::max(radius, r);
+  }
   std::vector<std::uint32_t> label(n, 0);
   // Buckets of side `radius`: every neighbour of a point is in its 3 x 3 block of buckets.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
@@ -30,7 +41,6 @@ std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, flo
     keyed.emplace_back(bucketKey(bx[i], by[i]), static_cast<std::uint32_t>(i));
   }
   std::sort(keyed.begin(), keyed.end());
-  const float r2 = radius * radius;
   std::vector<std::uint32_t> queue;
   queue.reserve(n);
   std::uint32_t next = 0;
@@ -41,7 +51,7 @@ std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, flo
     queue.push_back(static_cast<std::uint32_t>(seed));
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const std::uint32_t i = queue[q];
-      const float x = xy[2 * i], y = xy[2 * i + 1];
+      const float x = xy[2 * i], y = xy[2 * i + 1], ri = radii[i];
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dx = -1; dx <= 1; ++dx) {
           const std::uint64_t key = bucketKey(bx[i] + dx, by[i] + dy);
@@ -50,7 +60,8 @@ std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, flo
             const std::uint32_t j = it->second;
             if (label[j] != 0) continue;
             const float ex = xy[2 * j] - x, ey = xy[2 * j + 1] - y;
-            if (ex * ex + ey * ey <= r2) {
+            const float r = std::min(ri, radii[j]);
+            if (ex * ex + ey * ey <= r * r) {
               label[j] = next;
               queue.push_back(j);
             }

@@ -157,6 +157,7 @@ PanopticParams Trainer::pipelineParams() const {
   p.instance.cell_size = static_cast<float>(opt_.sma.cell_size);
   p.instance.sma_kernel = opt_.sma.kernel;
   p.instance.bfs_radius = static_cast<float>(opt_.bfs_radius);
+  p.bfs_radius_by_class = opt_.bfs_radius_by_class;
   return p;
 }
 

@@ -145,6 +145,49 @@ TEST(InstanceBackends, BfsRadiusDecidesTheLinks) {
   EXPECT_EQ(BfsBackend(0.5f, 1.5f).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 1}));
 }
 
+TEST(InstanceBackends, BfsRadiusByClassUsesTheSmallerRadiusOfTwoCells) {
+  // Class 1 cells at x = 0.25 and 1.25, class 2 cells at 2.25 and 2.75 (gaps 1.0, 1.0, 0.5).
+  ForegroundPoints fg;
+  for (float x : {0.25f, 1.25f}) fg.push(x, 0.25f, x, 0, 0, 1);
+  for (float x : {2.25f, 2.75f}) fg.push(x, 0.25f, x, 0, 0, 2);
+  EXPECT_EQ(BfsBackend(0.5f, 1.0f).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 1, 1}));
+  // Class 2 at 0.6 m: its cells stay linked to each other (0.5 apart) but not to class 1.
+  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{2, 0.6f}}).cluster(fg, {}),
+            (std::vector<std::uint32_t>{1, 1, 2, 2}));
+  // Class 1 at 0.6 m and class 2 at the default: both gaps of 1.0 m now exceed a radius.
+  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{1, 0.6f}}).cluster(fg, {}),
+            (std::vector<std::uint32_t>{1, 2, 3, 3}));
+  // The same through makeInstanceBackend, for SMAC with attention on the cell alone (K 1,
+  // a dominant "C" logit: the attended positions are the cell means, as for BFS).
+  const SmaAttention centre_only = [](const std::vector<float>&, std::size_t n) {
+    std::vector<float> l(n * 5, 0.0f);
+    for (std::size_t c = 0; c < n; ++c) l[c * 5 + 4] = 40.0f;
+    return l;
+  };
+  InstanceParams p;
+  p.sma_kernel = 1;
+  p.bfs_radius = 1.0f;
+  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, centre_only), (std::vector<std::uint32_t>{1, 1, 1, 1}));
+  p.bfs_radius_by_class = {{2, 0.6f}};
+  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, centre_only), (std::vector<std::uint32_t>{1, 1, 2, 2}));
+  p.bfs_radius_by_class = {{2, -1.0f}};
+  EXPECT_THROW(makeInstanceBackend(p), Error);
+}
+
+TEST(InstanceBackends, CellRadiusFollowsTheMajorityClassOfItsPoints) {
+  // A class-2 cell at x 0.25, 1.0 m from a cell whose first point is class 1 and whose two
+  // others are class 2: that cell is class 2.
+  ForegroundPoints fg;
+  fg.push(0.25f, 0.25f, 0, 0, 0, 2);
+  fg.push(1.2f, 0.25f, 0, 0, 0, 1);
+  fg.push(1.25f, 0.25f, 0, 0, 0, 2);
+  fg.push(1.3f, 0.25f, 0, 0, 0, 2);
+  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{1, 0.6f}}).cluster(fg, {}),
+            (std::vector<std::uint32_t>{1, 1, 1, 1}));
+  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{2, 0.6f}}).cluster(fg, {}),
+            (std::vector<std::uint32_t>{1, 2, 2, 2}));
+}
+
 TEST(InstanceBackends, SmaPullsAStragglerIntoItsObject) {
   // Cells along x at 0.25, 0.75, ..., 2.75 and one straggler 1.0 m beyond the last
   // (x = 3.75, cell 7). BFS with r = 0.75 splits the straggler off; SMA (K = 7, equal
@@ -209,6 +252,36 @@ TEST(RadiusBfs, MatchesBruteForceOnRandomPoints) {
   std::vector<int> ref(500);
   for (std::size_t i = 0; i < 500; ++i) ref[i] = static_cast<int>(find(i));
   EXPECT_EQ(radiusBfsComponents(xy, r), renumberByFirstIndex(ref));
+}
+
+TEST(RadiusBfs, PerPositionRadiiLinkWithinTheSmaller) {
+  // A (r 1.0) -- 0.8 m -- B (r 1.0) -- 0.6 m -- C (r 0.5).
+  const std::vector<float> xy{0, 0, 0.8f, 0, 1.4f, 0};
+  EXPECT_EQ(radiusBfsComponents(xy, std::vector<float>{1.0f, 1.0f, 0.5f}), (std::vector<std::uint32_t>{1, 1, 2}));
+  EXPECT_EQ(radiusBfsComponents(xy, std::vector<float>{1.0f, 1.0f, 0.6f}), (std::vector<std::uint32_t>{1, 1, 1}));
+  EXPECT_EQ(radiusBfsComponents(xy, std::vector<float>{0.7f, 1.0f, 1.0f}), (std::vector<std::uint32_t>{1, 2, 2}));
+  EXPECT_THROW(radiusBfsComponents(xy, std::vector<float>{1.0f, 1.0f}), Error);
+  EXPECT_THROW(radiusBfsComponents(xy, std::vector<float>{1.0f, 0.0f, 1.0f}), Error);
+}
+
+TEST(RadiusBfs, PerPositionRadiiMatchBruteForce) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-8.0f, 8.0f), ur(0.2f, 0.9f);
+  const std::size_t n = 400;
+  std::vector<float> xy(2 * n), radii(n);
+  for (auto& v : xy) v = u(rng);
+  for (auto& r : radii) r = ur(rng);
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<std::size_t(std::size_t)> find = [&](std::size_t x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const float dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1], r = std::min(radii[i], radii[j]);
+      if (dx * dx + dy * dy <= r * r) parent[find(i)] = find(j);
+    }
+  std::vector<int> ref(n);
+  for (std::size_t i = 0; i < n; ++i) ref[i] = static_cast<int>(find(i));
+  EXPECT_EQ(radiusBfsComponents(xy, radii), renumberByFirstIndex(ref));
 }
 
 TEST(MeanShift, ModesOfTwoGroups) {

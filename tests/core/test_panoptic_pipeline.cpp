@@ -175,6 +175,35 @@ TEST(PanopticParams, YamlOverridesAndRejectsUnknownKeys) {
   EXPECT_THROW(PanopticParams::load("/nonexistent/params.yaml"), Error);
 }
 
+TEST(PanopticParams, BfsRadiusByClassFromYamlResolvedByName) {
+  const PanopticParams p =
+      PanopticParams::parse("bfs_radius: 0.8\nbfs_radius_by_class: {car: 1.25, person: 0.5}\n", "radii.yaml");
+  EXPECT_EQ(p.bfs_radius_by_class, (std::map<std::string, float>{{"car", 1.25f}, {"person", 0.5f}}));
+  const ClassConfig classes = ClassConfig::loadDefault();
+  const InstanceParams ip = resolveInstanceParams(p, classes);
+  EXPECT_FLOAT_EQ(ip.bfs_radius, 0.8f);
+  EXPECT_EQ(ip.bfs_radius_by_class, (std::map<int, float>{{1, 1.25f}, {6, 0.5f}}));  // car 1, person 6
+  // A stuff class or an unknown name is an error that names it and lists the thing classes.
+  for (const char* bad : {"road", "bus"}) {
+    PanopticParams q;
+    q.bfs_radius_by_class = {{bad, 1.0f}};
+    try {
+      resolveInstanceParams(q, classes);
+      FAIL() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("motorcyclist"), std::string::npos) << e.what();
+    }
+  }
+  // bfs_radius alone: that radius for every class; with the map: both.
+  EXPECT_TRUE(PanopticParams::parse("bfs_radius: 0.9\n", "t.yaml").bfs_radius_by_class.empty());
+  EXPECT_EQ(PanopticParams::parse("cell_size: 0.4\n", "t.yaml").bfs_radius_by_class,
+            PanopticParams::defaultBfsRadiusByClass());
+  EXPECT_TRUE(PanopticParams::parse("bfs_radius_by_class: {}\n", "t.yaml").bfs_radius_by_class.empty());
+  EXPECT_THROW(PanopticParams::parse("bfs_radius_by_class: {car: far}\n", "t.yaml"), Error);
+  EXPECT_THROW(PanopticParams::parse("bfs_radius_by_class: 1.0\n", "t.yaml"), Error);
+}
+
 // On a real SemanticKITTI scan with the ground truth as "network", the instance step alone
 // decides PQ-things; semantic IoU stays near 1 (only KNN smoothing changes classes).
 TEST(PanopticPipeline, OracleOnRealScan) {

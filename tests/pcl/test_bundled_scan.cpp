@@ -32,7 +32,9 @@ pcl_smac::PanopticResults score(pcl::SMACPanopticSegmentation<pcl::PointXYZI>& s
 }  // namespace
 
 // Stored from `smac_segment data/samples/sim_hdl64.bin OUT.pcd --labels data/samples/sim_hdl64.label --oracle`
-// (default parameters: SMAC, cell 0.5 m, K 7, r 0.75 m, KNN for the lost points).
+// (default parameters: SMAC, cell 0.5 m, K 7, the per-class BFS radii of
+// PanopticParams::defaultBfsRadiusByClass, KNN for the lost points; with one radius of 0.75 m
+// for every class it was PQ 0.623827, PQ-things 0.316699, mIoU 0.664029).
 TEST(BundledScan, OracleSemanticsGiveTheStoredScores) {
   pcl_smac::Cloud::Ptr cloud(new pcl_smac::Cloud);
   pcl_smac::readBin(kScan, *cloud);
@@ -42,8 +44,8 @@ TEST(BundledScan, OracleSemanticsGiveTheStoredScores) {
       *cloud, truth, pcl_smac::ClassConfig::loadDefault(), pcl_smac::SensorParams::hdl64()));
   const pcl_smac::PanopticResults r = score(seg, cloud, truth);
   std::printf("[ oracle ] PQ %.6f PQ-things %.6f PQ-stuff %.6f mIoU %.6f\n", r.pq, r.pq_things, r.pq_stuff, r.miou);
-  EXPECT_NEAR(r.pq, 0.623827, 1e-5);
-  EXPECT_NEAR(r.pq_things, 0.316699, 1e-5);
+  EXPECT_NEAR(r.pq, 0.640791, 1e-5);
+  EXPECT_NEAR(r.pq_things, 0.356989, 1e-5);
   EXPECT_NEAR(r.miou, 0.664029, 1e-5);
 }
 

@@ -41,6 +41,10 @@ TEST(SMACPanopticSegmentation, DefaultsAreThePapers) {
   EXPECT_FLOAT_EQ(seg.getCellSize(), 0.5f);
   EXPECT_EQ(seg.getKernelSize(), 7);
   EXPECT_FLOAT_EQ(seg.getBfsRadius(), 0.75f);
+  // Not the paper's (it gives no radius): one per thing class, chosen on validation scans.
+  EXPECT_EQ(seg.getBfsRadiusByClass(), pcl_smac::PanopticParams::defaultBfsRadiusByClass());
+  EXPECT_EQ(seg.getBfsRadiusByClass().size(), 8u);
+  EXPECT_FLOAT_EQ(seg.getBfsRadiusByClass().at("person"), 0.3f);
   EXPECT_EQ(seg.getInstanceBackend(), "smac");
   EXPECT_EQ(seg.getMinPointsPerInstance(), 5u);
   EXPECT_TRUE(seg.getUseKnn());
@@ -181,6 +185,14 @@ TEST(SMACPanopticSegmentation, ErrorsGiveAnEmptyOutput) {
   seg.setInstanceBackend("nope");
   seg.segment(out);
   EXPECT_TRUE(out.empty());
+  seg.setInstanceBackend("smac");
+  seg.setBfsRadiusByClass({{"bus", 1.0f}});  // not a class of the table
+  seg.segment(out);
+  EXPECT_TRUE(out.empty());
+  seg.setBfsRadius(0.75f);  // one radius for every class: clears the per-class ones
+  EXPECT_TRUE(seg.getBfsRadiusByClass().empty());
+  seg.segment(out);
+  EXPECT_EQ(out.size(), s.cloud.size());
   seg.setInstanceBackend("hdbscan");
   seg.segment(out);
   EXPECT_EQ(out.size(), s.cloud.size());

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +56,10 @@ struct InstanceParams {
   float cell_size = 0.5f;        ///< BEV cell side, metres (paper: 0.5).
   int sma_kernel = 7;            ///< SMA kernel size K (paper: 7), see sma.h.
   float bfs_radius = 0.75f;      ///< BFS link radius between cell positions, metres.
+  /// smac, bfs: BFS radius of the cells of a class (train id -> metres; a cell's class is
+  /// the majority class of its points), others keep bfs_radius; two cells are linked
+  /// within the smaller of their radii. Empty (default): one radius, as in the paper.
+  std::map<int, float> bfs_radius_by_class;
   /// Most occupied BEV cells (smac, bfs) a scan may produce; more is a pcl_smac::Error
   /// naming both counts, raised when the grid is built. 0 = no limit.
   std::size_t max_bev_cells = kDefaultMaxBevCells;
@@ -82,22 +87,28 @@ class InstanceBackend {
 /// BFS with radius r on the BEV grid's cell means.
 class BfsBackend : public InstanceBackend {
  public:
-  BfsBackend(float cell_size, float radius, std::size_t max_cells = InstanceParams::kDefaultMaxBevCells)
-      : cell_size_(cell_size), radius_(radius), max_cells_(max_cells) {}
+  BfsBackend(float cell_size, float radius, std::size_t max_cells = InstanceParams::kDefaultMaxBevCells,
+             std::map<int, float> radius_by_class = {})
+      : cell_size_(cell_size), radius_(radius), max_cells_(max_cells), radius_by_class_(std::move(radius_by_class)) {}
   std::string name() const override { return "bfs"; }
   std::vector<std::uint32_t> cluster(const ForegroundPoints& points, const SmaAttention& attention) const override;
 
  private:
   float cell_size_, radius_;
   std::size_t max_cells_;
+  std::map<int, float> radius_by_class_;
 };
 
 /// SMAC: BEV grid -> SMA (attended cell positions) -> BFS with radius r.
 class SmacBackend : public InstanceBackend {
  public:
   SmacBackend(float cell_size, int kernel_size, float radius,
-              std::size_t max_cells = InstanceParams::kDefaultMaxBevCells)
-      : cell_size_(cell_size), kernel_(kernel_size), radius_(radius), max_cells_(max_cells) {}
+              std::size_t max_cells = InstanceParams::kDefaultMaxBevCells, std::map<int, float> radius_by_class = {})
+      : cell_size_(cell_size),
+        kernel_(kernel_size),
+        radius_(radius),
+        max_cells_(max_cells),
+        radius_by_class_(std::move(radius_by_class)) {}
   std::string name() const override { return "smac"; }
   std::vector<std::uint32_t> cluster(const ForegroundPoints& points, const SmaAttention& attention) const override;
 
@@ -106,6 +117,7 @@ class SmacBackend : public InstanceBackend {
   int kernel_;
   float radius_;
   std::size_t max_cells_;
+  std::map<int, float> radius_by_class_;
 };
 
 /// HDBSCAN on the shifted points; noise gets 0.

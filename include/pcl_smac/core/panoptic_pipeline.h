@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,8 +33,20 @@ struct PanopticParams {
   /// vote over every point (false).
   bool knn_lost_points_only = true;
   KnnParams knn;                          ///< k 5, window 5, sigma 1, cutoff 1 m.
+  /// BFS radius per thing class, by class name: the pipeline resolves the names against its
+  /// class table into instance.bfs_radius_by_class (an unknown or non-thing name is an
+  /// error); classes not listed use instance.bfs_radius. The default gives every thing class
+  /// its own radius (vehicles larger, people smaller), chosen on validation scans of the
+  /// shipped model (docs/clustering.md, "BFS radius per class"); empty = the paper's single
+  /// radius for all.
+  std::map<std::string, float> bfs_radius_by_class = defaultBfsRadiusByClass();
+  /// car 1.0, truck 1.5, other-vehicle 1.25, motorcycle 0.6, motorcyclist 0.6, bicycle 0.5,
+  /// bicyclist 0.5, person 0.3 (metres).
+  static std::map<std::string, float> defaultBfsRadiusByClass();
 
   /// Reads a YAML file; keys (all optional): backend, cell_size, sma_kernel, bfs_radius,
+  /// bfs_radius_by_class: {class name: metres, ...} (bfs_radius without it means that one
+  /// radius for every class),
   /// min_points_per_instance, use_knn, knn_lost_points_only, knn: {k, window, sigma, cutoff},
   /// hdbscan: {min_cluster_size, min_samples, allow_single_cluster,
   /// cluster_selection_epsilon},
@@ -45,6 +58,11 @@ struct PanopticParams {
                               const PanopticParams& base);
   static PanopticParams parse(const std::string& yaml_text, const std::string& source);
 };
+
+/// `params.instance` with `params.bfs_radius_by_class` resolved to train ids of `classes`
+/// (added to, and overriding, instance.bfs_radius_by_class). Throws pcl_smac::Error naming
+/// a class that is not a thing class of the table.
+InstanceParams resolveInstanceParams(const PanopticParams& params, const ClassConfig& classes);
 
 /// Thing pixels of a prediction as the instance backends' input, with their pixels.
 struct Foreground {

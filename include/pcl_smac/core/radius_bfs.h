@@ -16,4 +16,11 @@ namespace pcl_smac {
 /// radius is not positive.
 std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, float radius);
 
+/// Same with a radius per position (`radii`: n values): positions i and j are linked when
+/// they are at most min(radii[i], radii[j]) apart, so an object type with a small radius
+/// (people, bicycles in a rack) is not joined to its neighbours by a large one (cars).
+/// Buckets are of the largest radius. Throws pcl_smac::Error when the sizes differ or a
+/// radius is not positive.
+std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, const std::vector<float>& radii);
+
 }  // namespace pcl_smac
