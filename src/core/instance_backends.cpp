@@ -44,12 +44,8 @@ std::vector<std::uint32_t> renumberByFirstIndex(const std::vector<int>& labels) 
   return out;
 }
 
-namespace {
-
-// BFS radius of every cell: that of the majority class of its points (ties: the smaller
-// train id), `radius` for classes without their own.
-std::vector<float> cellRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
-                             const std::map<int, float>& by_class) {
+std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
+                                const std::map<int, float>& by_class) {
   std::vector<std::map<int, int>> votes(grid.cellCount());
   for (std::size_t i = 0; i < grid.itemCount(); ++i)
     if (grid.pointCell(i) >= 0) ++votes[static_cast<std::size_t>(grid.pointCell(i))][semantic[i]];
@@ -64,12 +60,14 @@ std::vector<float> cellRadii(const BevGrid& grid, const std::vector<int>& semant
   return radii;
 }
 
+namespace {
+
 // Cell ids from BFS over per-cell positions (one radius, or one per class), spread to the points.
 std::vector<std::uint32_t> cellsToPoints(const BevGrid& grid, const std::vector<float>& cell_xy, float radius,
                                          const std::vector<int>& semantic, const std::map<int, float>& by_class) {
   const std::vector<std::uint32_t> cell_ids =
       by_class.empty() ? radiusBfsComponents(cell_xy, radius)
-                       : radiusBfsComponents(cell_xy, cellRadii(grid, semantic, radius, by_class));
+                       : radiusBfsComponents(cell_xy, cellBfsRadii(grid, semantic, radius, by_class));
   std::vector<int> point_ids(grid.itemCount(), -1);
   for (std::size_t i = 0; i < point_ids.size(); ++i)
     if (grid.pointCell(i) >= 0) point_ids[i] = static_cast<int>(cell_ids[grid.pointCell(i)]);

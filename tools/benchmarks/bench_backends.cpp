@@ -9,6 +9,8 @@
 // Only the instance step (clusterForeground) is timed; projection, network and labelling
 // run untimed around it. Each scan's prediction (classes and foreground) is computed once
 // per semantics source and shared by the five backends, so the network runs once per scan.
+// "smac" and "bfs" use one BFS radius (0.75 m) for every class; "smac+radii" and
+// "bfs+radii" the pipeline's per-class radii (PanopticParams::defaultBfsRadiusByClass).
 // One benchmark iteration = one scan; --scans=N (default 100).
 // After the runs a markdown table gives the median wall and thread-CPU time per scan, the
 // ratio to SMAC on the same semantics (--threads=N limits TBB), and PQ-things (the
@@ -151,9 +153,15 @@ void BM_Instances(benchmark::State& state, const std::string& backend_name, cons
     state.SkipWithError("no shipped model (data/models/*.smac) or no network library");
     return;
   }
+  // "smac", "bfs": one radius (0.75 m) for every class, as the paper; "smac+radii",
+  // "bfs+radii": the pipeline's default per-class radii.
   PanopticParams params;
-  params.instance.backend = backend_name;
-  const std::unique_ptr<InstanceBackend> backend = makeInstanceBackend(params.instance);
+  const std::string suffix = "+radii";
+  const bool per_class_radii =
+      backend_name.size() > suffix.size() && backend_name.compare(backend_name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  params.instance.backend = per_class_radii ? backend_name.substr(0, backend_name.size() - suffix.size()) : backend_name;
+  if (!per_class_radii) params.bfs_radius_by_class.clear();
+  const std::unique_ptr<InstanceBackend> backend = makeInstanceBackend(resolveInstanceParams(params, classes()));
   const RangeProjection projection(SensorParams::hdl64());
   PanopticEvaluator eval(classes());
   Row& row = g_rows[{mode, backend_name}];
@@ -208,7 +216,7 @@ void BM_Instances(benchmark::State& state, const std::string& backend_name, cons
 // the default pipeline on the same scans, ground-truth semantics.
 void BM_PostNetwork(benchmark::State& state) {
   const PanopticParams params;
-  const auto backend = makeInstanceBackend(params.instance);
+  const auto backend = makeInstanceBackend(resolveInstanceParams(params, classes()));
   const RangeProjection projection(SensorParams::hdl64());
   std::vector<double> foreground_ms, cluster_ms, label_ms, vote_ms;
   std::size_t i = 0;
@@ -280,8 +288,10 @@ int main(int argc, char** argv) {
   if (threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   int n = static_cast<int>(args.size());
+  std::vector<std::string> variants = instanceBackendNames();
+  variants.insert(variants.begin() + 2, {"smac+radii", "bfs+radii"});
   for (const std::string mode : {"gt", "gt-noisy", "gt-raw", "model"})
-    for (const std::string& backend : instanceBackendNames())
+    for (const std::string& backend : variants)
       benchmark::RegisterBenchmark(("instances/" + mode + "/" + backend).c_str(), BM_Instances, backend, mode)
           ->Iterations(g_scans)
           ->UseManualTime()

@@ -32,6 +32,7 @@
 #include "pcl_smac/core/bev_grid.h"
 #include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/instance_backends.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/core/panoptic_pipeline.h"
@@ -147,6 +148,7 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
   params.instance.sma_kernel = backend.info().sma.kernel;
   params.instance.bfs_radius = static_cast<float>(backend.info().bfs_radius);
   const PanopticPipeline pipeline(model.backend, classes(), params, backend.sensor());
+  const InstanceParams radii = resolveInstanceParams(params, classes());  // the per-class BFS radii
   const RangeProjection projection(backend.sensor(), backend.info().normalization);
   PipelineRow& row = g_pipeline[preset];
   row.weights = model.weights;
@@ -170,7 +172,11 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
     const std::vector<float> attended =
         sparseMultiDirectionalAttention(grid, logits, pcl_smac::SmaParams{params.instance.sma_kernel});
     const Stamp t6 = stamp();
-    const std::vector<std::uint32_t> cell_ids = radiusBfsComponents(attended, params.instance.bfs_radius);
+    const float r = params.instance.bfs_radius;
+    const std::vector<std::uint32_t> cell_ids =
+        radii.bfs_radius_by_class.empty()
+            ? radiusBfsComponents(attended, r)
+            : radiusBfsComponents(attended, cellBfsRadii(grid, fg.points.semantic, r, radii.bfs_radius_by_class));
     std::vector<int> point_ids(grid.itemCount(), -1);
     for (std::size_t i = 0; i < point_ids.size(); ++i)
       if (grid.pointCell(i) >= 0) point_ids[i] = static_cast<int>(cell_ids[grid.pointCell(i)]);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_smac/core/bev_grid.h"
 #include "pcl_smac/core/hdbscan.h"
 #include "pcl_smac/core/mean_shift.h"
 
@@ -72,6 +73,12 @@ struct InstanceParams {
   bool cluster_in_3d = false;    ///< Point backends: use the original z as third coordinate.
   bool per_class = false;        ///< Cluster each semantic class on its own.
 };
+
+/// BFS radius of every cell of `grid`: that of the majority class of its points (`semantic`:
+/// the grid's items' train ids; ties: the smaller id) in `by_class`, else `radius`. What the
+/// smac and bfs backends pass to radiusBfsComponents when they have per-class radii.
+std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
+                                const std::map<int, float>& by_class);
 
 /// An instance clustering algorithm.
 class InstanceBackend {
