@@ -2,9 +2,7 @@
 // voting) and the project's evaluator, on held-out simulated scans (seeds disjoint from
 // training's) and/or the labelled scans of a SemanticKITTI directory.
 #include <cstdio>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <optional>
 
 #include <boost/program_options.hpp>
@@ -12,6 +10,7 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
+#include "pcl_smac/core/read_file.h"
 #include "pcl_smac/core/dataset.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/panoptic_evaluator.h"
@@ -69,11 +68,7 @@ int main(int argc, char** argv) {
     if (bfs_radius > 0) params.bfs_radius_by_class.clear();  // one radius asked for: for every class
     params.use_knn = use_knn;
     if (!params_file.empty()) {
-      std::ifstream in(params_file);
-      if (!in) throw fileError(params_file, "cannot open the pipeline parameters file");
-      std::stringstream text;
-      text << in.rdbuf();
-      params = PanopticParams::parse(text.str(), params_file, params);
+      params = PanopticParams::parse(readWholeFile(params_file, "pipeline parameters file"), params_file, params);
     }
     const PanopticPipeline pipeline(backend, classes, params, info.sensor);
     std::printf("model %s: %s; BFS radius %.2f m\n", model.c_str(), info.config.describe().c_str(),

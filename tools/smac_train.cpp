@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -16,6 +15,7 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
+#include "pcl_smac/core/read_file.h"
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/dataset.h"
 #include "pcl_smac/core/error.h"
@@ -36,11 +36,7 @@ namespace {
 // uninterrupted run), so the history of resumes and schedule changes lives here.
 void appendInvocation(const std::string& path, int step, const std::string& command) {
   std::string text;
-  if (std::filesystem::exists(path)) {
-    std::ifstream in(path, std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(in), {});
-    if (!in.good() && !in.eof()) throw pcl_smac::Error(path + ": cannot read");
-  }
+  if (std::filesystem::exists(path)) text = pcl_smac::readWholeFile(path, "invocation list");
   text += "from step " + std::to_string(step) + ": " + command + "\n";
   pcl_smac::writeFileAtomic(path, text.data(), text.size());
 }

@@ -1,11 +1,10 @@
 // PanopticParams from YAML (declared in panoptic_pipeline.h).
-#include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
 
+#include "pcl_smac/core/read_file.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/panoptic_pipeline.h"
 
@@ -112,11 +111,7 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
 }
 
 PanopticParams PanopticParams::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw fileError(path, "cannot open the pipeline parameters file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path);
+  return parse(readWholeFile(path, "pipeline parameters file"), path);
 }
 
 }  // namespace pcl_smac

@@ -1,13 +1,12 @@
 #include "pcl_smac/net/model_io.h"
 
-#include <fstream>
-#include <iterator>
 #include <sstream>
 
 #include <boost/crc.hpp>
 
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/read_file.h"
 #include "header_fields.h"
 
 namespace pcl_smac::net {
@@ -216,9 +215,7 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
 }
 
 LoadedModel readModel(const std::string& path, int expected_classes) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw fileError(path, "cannot open model file");
-  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string bytes = readWholeFile(path, "model file");
   if (bytes.empty()) throw fileError(path, "empty model file");
   return parseModel(bytes, path, expected_classes);
 }

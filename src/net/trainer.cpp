@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
-#include <iterator>
 #include <sstream>
 
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/read_file.h"
 #include "header_fields.h"
 #include "pcl_smac/net/backend.h"
 #include "pcl_smac/net/training_step.h"
@@ -209,9 +209,8 @@ void Trainer::saveCheckpoint() {
 
 bool Trainer::resume() {
   const std::string path = opt_.out_dir + "/checkpoint.ckpt";
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (!std::filesystem::exists(path)) return false;
+  const std::string bytes = readWholeFile(path, "checkpoint");
   std::istringstream in(bytes);
   std::string line;
   if (!std::getline(in, line) || line != kCheckpointMagic) throw fileError(path, "not a pcl_smac checkpoint");

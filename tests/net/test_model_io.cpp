@@ -81,8 +81,8 @@ TEST(ModelIo, RoundTripGivesTheSameOutputs) {
 
 TEST(ModelIo, MissingFile) {
   const std::string path = tempPath("does_not_exist.smac");
-  expectErrorContaining([&] { readModel(path); }, path, "cannot open model file");
-  expectErrorContaining([&] { loadModel(path); }, path, "cannot open model file");
+  expectErrorContaining([&] { readModel(path); }, path, "cannot open the model file");
+  expectErrorContaining([&] { loadModel(path); }, path, "cannot open the model file");
 }
 
 TEST(ModelIo, NotAModelFile) {
