@@ -31,6 +31,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include "bench_support.h"
 #include "pcl_smac/core/panoptic_evaluator.h"
 #include "pcl_smac/core/panoptic_pipeline.h"
 #include "pcl_smac/core/voting.h"
@@ -40,6 +41,8 @@
 using namespace pcl_smac;
 
 namespace {
+using bench_support::median;
+using bench_support::threadCpuSeconds;
 
 int g_scans = 100;
 std::string g_model_path;  // --model=FILE; "" = the shipped model
@@ -114,12 +117,6 @@ const Prepared& prepared(const std::string& mode, const Scan& scan, std::size_t 
   return it->second;
 }
 
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // Back to the points on one scan: pixel lookup (the baseline), KNN for the points that
 // lost their pixel (the default), and RangeNet++'s KNN for every point.
 void BM_ToPoints(benchmark::State& state) {
@@ -132,13 +129,6 @@ void BM_ToPoints(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(labelPoints(image, scan.cloud, pred.semantic, pixel_instance, mode > 0, KnnParams(), mode == 1));
   state.SetLabel(mode == 0 ? "pixel lookup" : mode == 1 ? "knn lost points" : "knn every point");
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 struct Row {
@@ -275,14 +265,12 @@ void printTable() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
   int threads = 0;
-  for (int a = 0; a < argc; ++a) {
-    if (std::strncmp(argv[a], "--scans=", 8) == 0) g_scans = std::max(1, std::atoi(argv[a] + 8));
-    else if (std::strncmp(argv[a], "--threads=", 10) == 0) threads = std::max(1, std::atoi(argv[a] + 10));
-    else if (std::strncmp(argv[a], "--model=", 8) == 0) g_model_path = argv[a] + 8;
-    else args.push_back(argv[a]);
-  }
+  bench_support::Flags flags;
+  flags.int_flag("--scans=", &g_scans, 1);
+  flags.int_flag("--threads=", &threads, 1);
+  flags.string_flag("--model=", &g_model_path);
+  std::vector<char*> args = flags.take(argc, argv);
   // --threads=N limits TBB (KNN, simulator) to N threads; default: all cores.
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0)

@@ -29,6 +29,7 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include "bench_support.h"
 #include "pcl_smac/core/bev_grid.h"
 #include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/error.h"
@@ -47,6 +48,7 @@ using namespace pcl_smac::net;
 
 namespace {
 using Clock = std::chrono::steady_clock;
+using bench_support::median;
 constexpr auto kCL = at::MemoryFormat::ChannelsLast;
 
 int g_runs = 11;
@@ -61,18 +63,7 @@ struct Stamp {
   Clock::time_point wall;
   double cpu_ms;
 };
-Stamp stamp() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return {Clock::now(), ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6};
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+Stamp stamp() { return {Clock::now(), bench_support::processCpuMs()}; }
 
 const Cloud& scan() {
   static const Cloud cloud = [] {
@@ -393,14 +384,12 @@ void printTables() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int a = 0; a < argc; ++a) {
-    if (std::strncmp(argv[a], "--runs=", 7) == 0) g_runs = std::max(1, std::atoi(argv[a] + 7));
-    else if (std::strncmp(argv[a], "--threads=", 10) == 0) g_threads = std::max(1, std::atoi(argv[a] + 10));
-    else if (std::strncmp(argv[a], "--model=", 8) == 0) g_model = argv[a] + 8;
-    else if (std::strncmp(argv[a], "--scan=", 7) == 0) g_scan = argv[a] + 7;
-    else args.push_back(argv[a]);
-  }
+  bench_support::Flags flags;
+  flags.int_flag("--runs=", &g_runs, 1);
+  flags.int_flag("--threads=", &g_threads, 1);
+  flags.string_flag("--model=", &g_model);
+  flags.string_flag("--scan=", &g_scan);
+  std::vector<char*> args = flags.take(argc, argv);
   try {
     scan();
     torch::set_num_threads(g_threads);

@@ -26,6 +26,7 @@
 #include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
+#include "bench_support.h"
 #include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io.h"
@@ -45,18 +46,8 @@ using Clock = std::chrono::steady_clock;
 int g_runs = 11, g_threads = 2, g_batch = 2, g_crop = 512, g_top = 25, g_clsa_layers = -1;
 std::string g_scan;
 
-double cpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench_support::median;
+double cpuMs() { return bench_support::processCpuMs(); }
 
 const ClassConfig& classes() {
   static const ClassConfig c = ClassConfig::loadDefault();
@@ -283,17 +274,15 @@ void printTables() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int a = 0; a < argc; ++a) {
-    if (std::strncmp(argv[a], "--runs=", 7) == 0) g_runs = std::max(1, std::atoi(argv[a] + 7));
-    else if (std::strncmp(argv[a], "--threads=", 10) == 0) g_threads = std::max(1, std::atoi(argv[a] + 10));
-    else if (std::strncmp(argv[a], "--batch=", 8) == 0) g_batch = std::max(1, std::atoi(argv[a] + 8));
-    else if (std::strncmp(argv[a], "--crop=", 7) == 0) g_crop = std::max(0, std::atoi(argv[a] + 7));
-    else if (std::strncmp(argv[a], "--top=", 6) == 0) g_top = std::max(1, std::atoi(argv[a] + 6));
-    else if (std::strncmp(argv[a], "--scan=", 7) == 0) g_scan = argv[a] + 7;
-    else if (std::strncmp(argv[a], "--clsa-layers=", 14) == 0) g_clsa_layers = std::max(0, std::atoi(argv[a] + 14));
-    else args.push_back(argv[a]);
-  }
+  bench_support::Flags flags;
+  flags.int_flag("--runs=", &g_runs, 1);
+  flags.int_flag("--threads=", &g_threads, 1);
+  flags.int_flag("--batch=", &g_batch, 1);
+  flags.int_flag("--crop=", &g_crop, 0);
+  flags.int_flag("--top=", &g_top, 1);
+  flags.int_flag("--clsa-layers=", &g_clsa_layers, 0);
+  flags.string_flag("--scan=", &g_scan);
+  std::vector<char*> args = flags.take(argc, argv);
   try {
     scan();
     torch::set_num_threads(g_threads);
