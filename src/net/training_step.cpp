@@ -56,14 +56,23 @@ std::vector<SmaLossInput> smaOnThings(SmacNet& net, const NetOutput& out, const 
 }
 
 LossTerms computeLosses(SmacNet& net, const Batch& batch, const torch::Tensor& class_weights,
-                        const LossWeights& w, const SmaParams& sma) {
+                        const LossWeights& w, const SmaParams& sma, const LossPhaseObserver& after) {
+  const auto done = [&after](const char* phase) {
+    if (after) after(phase);
+  };
   const NetOutput out = net->forward(batch.input, batch.geometry);
+  done("forward");
   LossTerms t;
   t.wce = weightedCrossEntropy(out.logits, batch.semantic, class_weights);
+  done("wce");
   t.lovasz = lovaszSoftmax(out.logits, batch.semantic);
+  done("lovasz");
   t.tv = totalVariation(out.logits, batch.semantic);
+  done("tv");
   t.offset = offsetL2(out.offsets, batch.offset, batch.instance > 0);
+  done("offset");
   const auto sma_in = smaOnThings(net, out, batch, sma);
+  done("sma");
   std::vector<torch::Tensor> repel, attract;
   for (const auto& s : sma_in) {
     if (s.instance.numel() == 0) continue;
@@ -75,6 +84,7 @@ LossTerms computeLosses(SmacNet& net, const Batch& batch, const torch::Tensor& c
   t.attract = attract.empty() ? zero : torch::stack(attract).mean();
   t.total = w.wce * t.wce + w.lovasz * t.lovasz + w.tv * t.tv + w.offset * t.offset + w.repel * t.repel +
             w.attract * t.attract;
+  done("repel_attract");
   return t;
 }
 

@@ -2,8 +2,7 @@
 // (data/samples/sim_hdl64.bin + .label): what a step of `smac_train` spends its time on.
 //   step/<preset>   one iteration = one step as Trainer::trainStep runs it (batch building,
 //                   forward, the six losses, backward, gradient clipping, SGD), each phase
-//                   timed (wall and process CPU). The losses are computed term by term here,
-//                   the same functions computeLosses calls.
+//                   timed (wall and process CPU) through computeLosses' phase observer.
 //   ops/<preset>    one iteration = one step under LibTorch's (legacy) profiler; after the
 //                   runs, the operators with the largest self CPU time, summed over the
 //                   iterations' threads, as a share of the step.
@@ -114,7 +113,7 @@ void timedStep(Setup& s, std::map<std::string, double>& wall, std::map<std::stri
   double c = cpuMs();
   const auto t_step = t;
   const double c_step = c;
-  const auto lap = [&](const std::string& phase) {
+  const auto lap = [&](const char* phase) {
     const auto now = Clock::now();
     const double cnow = cpuMs();
     wall[phase] = std::chrono::duration<double, std::milli>(now - t).count();
@@ -124,32 +123,9 @@ void timedStep(Setup& s, std::map<std::string, double>& wall, std::map<std::stri
   };
   const Batch batch = s.batch();
   lap("batch");
-  const NetOutput out = s.net->forward(batch.input, batch.geometry);
-  lap("forward");
-  const auto wce = weightedCrossEntropy(out.logits, batch.semantic, s.class_weights);
-  lap("wce");
-  const auto lovasz = lovaszSoftmax(out.logits, batch.semantic);
-  lap("lovasz");
-  const auto tv = totalVariation(out.logits, batch.semantic);
-  lap("tv");
-  const auto offset = offsetL2(out.offsets, batch.offset, batch.instance > 0);
-  lap("offset");
-  const auto sma_in = smaOnThings(s.net, out, batch, s.sma);
-  lap("sma");
-  std::vector<torch::Tensor> repel, attract;
-  for (const auto& in : sma_in) {
-    if (in.instance.numel() == 0) continue;
-    repel.push_back(repelLoss(in));
-    attract.push_back(attractLoss(in));
-  }
-  const auto zero = out.offsets.sum() * 0.0;
-  const auto r = repel.empty() ? zero : torch::stack(repel).mean();
-  const auto a = attract.empty() ? zero : torch::stack(attract).mean();
-  const auto& w = s.loss;
-  const auto total = w.wce * wce + w.lovasz * lovasz + w.tv * tv + w.offset * offset + w.repel * r + w.attract * a;
-  lap("repel_attract");
+  const LossTerms losses = computeLosses(s.net, batch, s.class_weights, s.loss, s.sma, lap);
   s.optimizer->zero_grad();
-  total.backward();
+  losses.total.backward();
   lap("backward");
   torch::nn::utils::clip_grad_norm_(s.net->parameters(), 10.0);
   s.optimizer->step();

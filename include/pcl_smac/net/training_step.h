@@ -3,6 +3,8 @@
 /// One forward pass of SmacNet on a batch with all six losses (paper eq. 10), SMA run on
 /// the ground-truth thing pixels shifted by the predicted offsets (as in training).
 
+#include <functional>
+
 #include <torch/torch.h>
 
 #include "pcl_smac/net/losses.h"
@@ -22,8 +24,12 @@ struct LossTerms {
 std::vector<SmaLossInput> smaOnThings(SmacNet& net, const NetOutput& out, const Batch& batch,
                                       const SmaParams& sma);
 
+/// Called after each phase of computeLosses with its name: "forward", "wce", "lovasz",
+/// "tv", "offset", "sma", "repel_attract" (bench_training times them).
+using LossPhaseObserver = std::function<void(const char* phase)>;
+
 /// Forward + all losses. `class_weights` has num_classes entries.
 LossTerms computeLosses(SmacNet& net, const Batch& batch, const torch::Tensor& class_weights,
-                        const LossWeights& weights, const SmaParams& sma);
+                        const LossWeights& weights, const SmaParams& sma, const LossPhaseObserver& after = {});
 
 }  // namespace pcl_smac::net
