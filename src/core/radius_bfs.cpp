@@ -8,6 +8,15 @@
 
 namespace pcl_smac {
 namespace {
+// Bucket index of a coordinate, clamped to the 32 bits bucketKey keeps: a radius of 1e-30 m
+// would put x / radius beyond int64 (undefined in the cast; found by fuzz_panoptic_params).
+// Clamping is monotonic and moves indices by at most as much as their neighbours, so
+// positions within the radius stay in the same or adjacent buckets.
+inline std::int64_t bucketOf(float v, float radius) {
+  const double b = std::floor(static_cast<double>(v) / static_cast<double>(radius));
+  return static_cast<std::int64_t>(std::clamp(b, -2147483648.0, 2147483647.0));
+}
+
 inline std::uint64_t bucketKey(std::int64_t bx, std::int64_t by) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(by) ^ 0x80000000u) << 32) |
          (static_cast<std::uint32_t>(bx) ^ 0x80000000u);
@@ -36,8 +45,8 @@ std::vector<std::uint32_t> radiusBfsComponents(const std::vector<float>& xy, con
   for (std::size_t i = 0; i < n; ++i) {
     const float x = xy[2 * i], y = xy[2 * i + 1];
     if (!std::isfinite(x) || !std::isfinite(y)) continue;
-    bx[i] = static_cast<std::int64_t>(std::floor(x / radius));
-    by[i] = static_cast<std::int64_t>(std::floor(y / radius));
+    bx[i] = bucketOf(x, radius);
+    by[i] = bucketOf(y, radius);
     keyed.emplace_back(bucketKey(bx[i], by[i]), static_cast<std::uint32_t>(i));
   }
   std::sort(keyed.begin(), keyed.end());

@@ -254,6 +254,19 @@ TEST(RadiusBfs, MatchesBruteForceOnRandomPoints) {
   EXPECT_EQ(radiusBfsComponents(xy, r), renumberByFirstIndex(ref));
 }
 
+// fuzz_panoptic_params: bfs_radius 3.01e-30 put x / radius beyond int64 in the bucket index
+// (UBSan: float-cast-overflow). Coincident positions still link, others do not.
+TEST(RadiusBfs, TinyRadiusKeepsBucketIndicesInRange) {
+  const std::vector<float> xy{1.0f, 2.0f, 1.0f, 2.0f, 1.5f, 2.0f, -3.0e5f, 7.0e5f};
+  EXPECT_EQ(radiusBfsComponents(xy, 3.01e-30f), (std::vector<std::uint32_t>{1, 1, 2, 3}));
+  EXPECT_EQ(radiusBfsComponents(xy, std::vector<float>{3.01e-30f, 1e-38f, 1.0f, 1.0f}),
+            (std::vector<std::uint32_t>{1, 1, 2, 3}));
+  // Buckets at the clamp: huge coordinates with a tiny radius, and a normal radius, agree.
+  const std::vector<float> far{1e30f, 0.0f, 1e30f, 0.0f, -1e30f, 0.0f};
+  EXPECT_EQ(radiusBfsComponents(far, 1e-20f), (std::vector<std::uint32_t>{1, 1, 2}));
+  EXPECT_EQ(radiusBfsComponents(far, 1.0f), (std::vector<std::uint32_t>{1, 1, 2}));
+}
+
 TEST(RadiusBfs, PerPositionRadiiLinkWithinTheSmaller) {
   // A (r 1.0) -- 0.8 m -- B (r 1.0) -- 0.6 m -- C (r 0.5).
   const std::vector<float> xy{0, 0, 0.8f, 0, 1.4f, 0};
