@@ -48,7 +48,8 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
   if (!root || root.IsNull()) return p;
   if (!root.IsMap()) throw fileError(source, "not a YAML mapping");
   // One radius asked for, none per class: that radius for every class.
-  if (root["bfs_radius"] && !root["bfs_radius_by_class"]) p.bfs_radius_by_class.clear();
+  const YAML::Node& keys = root;  // const lookups: yaml-cpp's non-const operator[] may add the key
+  if (keys["bfs_radius"] && !keys["bfs_radius_by_class"]) p.bfs_radius_by_class.clear();
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
