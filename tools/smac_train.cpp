@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
         ("class-weight-power", po::value(&o.class_weight_power)->default_value(0.5),
          "cross-entropy class weights (content + 0.001)^-power: 0.5 or 1 (RangeNet++)")
         ("warmup", po::value(&o.warmup_steps)->default_value(100), "linear warm-up steps before the cosine decay")
+        ("ema-decay", po::value(&o.ema_decay)->default_value(0.0),
+         "moving average of the weights, ema = d ema + (1 - d) w after each step, written as final_ema.smac (0: off)")
+        ("ema-start", po::value(&o.ema_start)->default_value(0), "first step of the weight average")
         ("seed", po::value(&o.seed)->default_value(1), "seed of initialisation, scan order, augmentation and crops")
         ("threads", po::value(&o.threads)->default_value(2), "LibTorch threads")
         ("preset", po::value(&preset)->default_value("cpu"), "network preset: cpu (shipped) or paper")
@@ -210,7 +213,8 @@ int main(int argc, char** argv) {
     record();
     bar.finish();
     net::writeTrainingPlot(out + "/curves.png", trainer.csvRows());
-    std::printf("wrote %s/final.smac%s, %s/log.csv, %s/curves.png\n", out.c_str(),
+    std::printf("wrote %s/final.smac%s%s, %s/log.csv, %s/curves.png\n", out.c_str(),
+                std::filesystem::exists(out + "/final_ema.smac") ? (", " + out + "/final_ema.smac").c_str() : "",
                 std::filesystem::exists(out + "/best.smac") ? (" and " + out + "/best.smac").c_str() : "", out.c_str(),
                 out.c_str());
     if (!real_dir.empty()) {

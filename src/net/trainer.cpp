@@ -57,6 +57,8 @@ Trainer::Trainer(TrainOptions options, ClassConfig classes, ScanSource source, s
     throw Error("training: class-balanced crop share must be in [0, 1]");
   if (opt_.scan_reuse < 1) throw Error("training: scan reuse must be at least 1");
   if (opt_.out_dir.empty()) throw Error("training: no output directory");
+  if (!(opt_.ema_decay >= 0 && opt_.ema_decay < 1)) throw Error("training: EMA decay must be in [0, 1)");
+  if (opt_.ema_start < 0) throw Error("training: EMA start step must not be negative");
   opt_.net.num_classes = classes_.numClasses();
   torch::set_num_threads(std::max(1, opt_.threads));
   torch::manual_seed(opt_.seed);
@@ -149,6 +151,7 @@ LossRow Trainer::trainStep(int step) {
   const Batch batch = makeBatch(step);
   LossRow r = stepWithBatch(net_, *optimizer_, batch, class_weights_, opt_, step);
   step_ = step + 1;
+  updateAverage();
   return r;
 }
 
@@ -173,6 +176,49 @@ PanopticResults Trainer::validate(const TrainCallbacks& cb) {
   return evaluator.results();
 }
 
+namespace {
+// A network of `config` with `from`'s weights, built without drawing from LibTorch's
+// global generator (so starting the average never changes the training's random stream).
+SmacNet copyOf(SmacNet& from, const NetConfig& config) {
+  auto generator = at::detail::getDefaultCPUGenerator();
+  const at::Tensor state = generator.get_state();
+  SmacNet copy(config);
+  generator.set_state(state);
+  copyWeights(from, copy);
+  copy->eval();
+  return copy;
+}
+}  // namespace
+
+void Trainer::updateAverage() {
+  if (opt_.ema_decay <= 0 || step_ < opt_.ema_start) return;
+  if (!ema_) {
+    ema_ = copyOf(net_, opt_.net);
+    return;
+  }
+  torch::NoGradGuard no_grad;
+  const double d = opt_.ema_decay;
+  const auto blend = [d](const torch::OrderedDict<std::string, torch::Tensor>& from,
+                         torch::OrderedDict<std::string, torch::Tensor> to) {
+    for (const auto& item : from) {
+      torch::Tensor& avg = to[item.key()];
+      if (avg.is_floating_point())
+        avg.mul_(d).add_(item.value(), 1.0 - d);
+      else
+        avg.copy_(item.value());  // counters (BatchNorm's num_batches_tracked)
+    }
+  };
+  blend(net_->named_parameters(), ema_->named_parameters());
+  blend(net_->named_buffers(), ema_->named_buffers());
+}
+
+ModelInfo Trainer::averageInfo() const {
+  ModelInfo info = modelInfo();
+  info.notes["ema_decay"] = fmt(opt_.ema_decay);
+  info.notes["ema_start"] = std::to_string(opt_.ema_start);
+  return info;
+}
+
 void Trainer::writeCsv() const {
   std::string text = csvHeader() + "\n";
   for (const auto& r : csv_) text += r + "\n";
@@ -195,6 +241,7 @@ void Trainer::saveCheckpoint() {
   std::ostringstream os;
   oa.save_to(os);
   const std::string optim = os.str();
+  const std::string ema = ema_ ? serializeModel(ema_, averageInfo()) : std::string();
   std::ostringstream h;
   h.precision(17);
   // Only what the steps determine (no wall time), so the bytes depend on the step alone;
@@ -202,8 +249,10 @@ void Trainer::saveCheckpoint() {
   h << kCheckpointMagic << "\nstep " << step_ << "\nbest_pq " << best_pq_ << "\nlog_interval_steps " << acc_n_
     << "\nlog_interval_sums " << acc_.lr << "," << acc_.total << "," << acc_.wce << "," << acc_.lovasz << ","
     << acc_.tv << "," << acc_.offset << "," << acc_.repel << "," << acc_.attract << "\nmodel_bytes " << model.size()
-    << "\noptim_format momentum_by_index\noptim_bytes " << optim.size() << "\nend\n";
-  const std::string bytes = h.str() + model + optim;
+    << "\noptim_format momentum_by_index\noptim_bytes " << optim.size();
+  if (ema_) h << "\nema_bytes " << ema.size();
+  h << "\nend\n";
+  const std::string bytes = h.str() + model + optim + ema;
   writeFileAtomic(opt_.out_dir + "/checkpoint.ckpt", bytes.data(), bytes.size());
 }
 
@@ -219,14 +268,22 @@ bool Trainer::resume() {
   if (!ended || !kv.count("model_bytes") || !kv.count("optim_bytes"))
     throw fileError(path, "truncated checkpoint header");
   const std::size_t mb = std::stoull(kv["model_bytes"]), ob = std::stoull(kv["optim_bytes"]);
+  const std::size_t eb = kv.count("ema_bytes") ? std::stoull(kv["ema_bytes"]) : 0;
   const std::size_t off = static_cast<std::size_t>(in.tellg());
-  if (bytes.size() < off + mb + ob) throw fileError(path, "truncated checkpoint");
+  if (bytes.size() < off + mb + ob + eb) throw fileError(path, "truncated checkpoint");
   LoadedModel m = parseModel(bytes.substr(off, mb), path, classes_.numClasses());
   if (m.info.config.describe() != opt_.net.describe())
     throw fileError(path, "checkpoint architecture (" + m.info.config.describe() + ") differs from the requested (" +
                               opt_.net.describe() + ")");
   copyWeights(m.net, net_);
   net_->train();
+  // The moving average (checkpoints without one, or a run that turns it on at a resume,
+  // start it at their next step).
+  ema_ = nullptr;
+  if (eb > 0) {
+    LoadedModel avg = parseModel(bytes.substr(off + mb + ob, eb), path + " (weight average)", classes_.numClasses());
+    ema_ = copyOf(avg.net, opt_.net);
+  }
   try {
     torch::serialize::InputArchive ia;
     ia.load_from(bytes.data() + off + mb, ob);
@@ -310,6 +367,7 @@ void Trainer::run(const TrainCallbacks& cb, int stop_at) {
       next = std::async(std::launch::async, [this, s = step_ + 1] { return makeBatch(s); });
     const LossRow r = stepWithBatch(net_, *optimizer_, batch, class_weights_, opt_, step_);
     ++step_;
+    updateAverage();
     tick();
     acc.lr = r.lr;
     acc.total += r.total, acc.wce += r.wce, acc.lovasz += r.lovasz, acc.tv += r.tv;
@@ -353,7 +411,10 @@ void Trainer::run(const TrainCallbacks& cb, int stop_at) {
       if (cb.on_checkpoint) cb.on_checkpoint(step_, opt_.out_dir + "/checkpoint.ckpt");
     }
   }
-  if (step_ == opt_.steps) saveModel(opt_.out_dir + "/final.smac", net_, modelInfo());
+  if (step_ == opt_.steps) {
+    saveModel(opt_.out_dir + "/final.smac", net_, modelInfo());
+    if (ema_) saveModel(opt_.out_dir + "/final_ema.smac", ema_, averageInfo());
+  }
 }
 
 }  // namespace pcl_smac::net

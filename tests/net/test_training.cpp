@@ -1,5 +1,8 @@
 // Training smoke tests on tiny images: the loss goes down, and --resume continues exactly.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -104,6 +107,82 @@ TEST(Training, ResumeContinuesExactly) {
   ASSERT_EQ(second.csvRows().size(), 4u);
   ASSERT_EQ(straight.csvRows().size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(losses(second.csvRows()[i]), losses(straight.csvRows()[i]));
+}
+
+// The moving average of the weights: a copy at ema_start, then ema = d ema + (1 - d) w
+// after every step, parameters and BatchNorm statistics alike.
+TEST(Training, WeightAverageFollowsTheDecay) {
+  if (!std::filesystem::exists(kSample + ".bin")) GTEST_SKIP() << "no " << kSample << ".bin";
+  const LabeledScan scan = sampleScan();
+  TrainOptions o = tinyOptions(freshDir("ema"));
+  o.steps = 4;
+  o.ema_decay = 0.75;
+  o.ema_start = 2;
+  Trainer trainer(o, ClassConfig::loadDefault(), [&](std::uint64_t) { return scan; }, {});
+  const auto weights = [&] {
+    std::map<std::string, torch::Tensor> w;
+    for (const auto& p : trainer.network()->named_parameters()) w[p.key()] = p.value().detach().clone();
+    for (const auto& b : trainer.network()->named_buffers())
+      if (b.value().is_floating_point()) w[b.key()] = b.value().clone();
+    return w;
+  };
+  trainer.trainStep(0);
+  EXPECT_FALSE(trainer.averagedNetwork()) << "the average starts at step 2";
+  trainer.trainStep(1);
+  ASSERT_TRUE(trainer.averagedNetwork());
+  std::map<std::string, torch::Tensor> expected = weights();  // a copy at step 2
+  for (int step = 2; step < 4; ++step) {
+    trainer.trainStep(step);
+    for (auto& [name, avg] : expected) avg = 0.75 * avg + 0.25 * weights().at(name);
+  }
+  std::map<std::string, torch::Tensor> got;
+  for (const auto& p : trainer.averagedNetwork()->named_parameters()) got[p.key()] = p.value();
+  for (const auto& b : trainer.averagedNetwork()->named_buffers()) got[b.key()] = b.value();
+  std::size_t moved = 0;
+  for (const auto& [name, avg] : expected) {
+    ASSERT_TRUE(got.count(name)) << name;
+    EXPECT_TRUE(torch::allclose(got[name], avg, 1e-5, 1e-6)) << name;
+    if (!torch::allclose(avg, weights().at(name), 1e-5, 1e-6)) ++moved;
+  }
+  EXPECT_GT(moved, expected.size() / 2) << "the average must differ from the last weights";
+}
+
+// A run interrupted and resumed keeps the average in its checkpoint: the same average and
+// the same final_ema.smac as the uninterrupted run.
+TEST(Training, WeightAverageResumesExactly) {
+  if (!std::filesystem::exists(kSample + ".bin")) GTEST_SKIP() << "no " << kSample << ".bin";
+  const LabeledScan scan = sampleScan();
+  const auto source = [&](std::uint64_t) { return scan; };
+  const ClassConfig classes = ClassConfig::loadDefault();
+  TrainOptions a = tinyOptions(freshDir("ema_straight"));
+  a.steps = 4;
+  a.ema_decay = 0.5;
+  a.ema_start = 1;
+  Trainer straight(a, classes, source, {});
+  straight.run();
+  TrainOptions b = a;
+  b.out_dir = freshDir("ema_resumed");
+  {
+    Trainer first(b, classes, source, {});
+    first.run({}, 3);
+  }
+  Trainer second(b, classes, source, {});
+  ASSERT_TRUE(second.resume());
+  ASSERT_TRUE(second.averagedNetwork()) << "the checkpoint of step 3 holds the average";
+  second.run();
+  auto pa = straight.averagedNetwork()->named_parameters();
+  for (const auto& p : second.averagedNetwork()->named_parameters())
+    EXPECT_TRUE(torch::equal(p.value(), pa[p.key()])) << p.key();
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string ema_a = read(a.out_dir + "/final_ema.smac"), ema_b = read(b.out_dir + "/final_ema.smac");
+  ASSERT_FALSE(ema_a.empty());
+  EXPECT_EQ(ema_a, ema_b);
+  EXPECT_NE(ema_a, read(a.out_dir + "/final.smac"));
+  const LoadedModel m = readModel(a.out_dir + "/final_ema.smac", classes.numClasses());
+  EXPECT_EQ(m.info.notes.at("ema_start"), "1");
 }
 
 TEST(Training, LearningRateSchedule) {

@@ -1,5 +1,6 @@
 // The instance backends side by side (the paper's Table III ablation): on the same
-// simulated HDL-64E scans (seeds 1000.., pcl_smac::sim::Simulator), the instance step's
+// simulated HDL-64E scans (seeds 2000000000.., the held-out test seeds of smac_score_model,
+// which training never draws; --first-seed=N to change; pcl_smac::sim::Simulator), the instance step's
 // time per scan and PQ-things of the whole pipeline, per backend and per semantics source:
 //   gt        ground-truth classes and offsets (GroundTruthOracleBackend)
 //   gt-noisy  ground-truth classes, offsets + N(0, 0.3 m) per axis
@@ -45,6 +46,7 @@ using bench_support::median;
 using bench_support::threadCpuSeconds;
 
 int g_scans = 100;
+int g_first_seed = 2000000000;  // --first-seed=N; the default is smac_score_model's test seeds
 std::string g_model_path;  // --model=FILE; "" = the shipped model
 
 struct Scan {
@@ -57,7 +59,7 @@ const std::vector<Scan>& scans() {
     std::vector<Scan> v(static_cast<std::size_t>(g_scans));
     const sim::Simulator simulator;
     for (int i = 0; i < g_scans; ++i) {
-      sim::SimulatedScan s = simulator.scan(1000 + static_cast<std::uint64_t>(i));
+      sim::SimulatedScan s = simulator.scan(static_cast<std::uint64_t>(g_first_seed) + static_cast<std::uint64_t>(i));
       v[i].cloud = std::move(s.cloud);
       v[i].labels = std::move(s.labels);
     }
@@ -268,6 +270,7 @@ int main(int argc, char** argv) {
   int threads = 0;
   bench_support::Flags flags;
   flags.int_flag("--scans=", &g_scans, 1);
+  flags.int_flag("--first-seed=", &g_first_seed, 0);
   flags.int_flag("--threads=", &threads, 1);
   flags.string_flag("--model=", &g_model_path);
   std::vector<char*> args = flags.take(argc, argv);

@@ -3,7 +3,8 @@
 /// The training loop of smac_train: deterministic batches (scan index, augmentation and
 /// crop all derived from the seed and the step, so --resume continues exactly), SGD with
 /// momentum and a warm-up + cosine schedule, periodic validation (PQ / mIoU on a fixed
-/// held-out set), a CSV log, atomic checkpoints and the best model by validation PQ.
+/// held-out set), a CSV log, atomic checkpoints and the best model by validation PQ;
+/// optionally an exponential moving average of the weights (final_ema.smac).
 /// The library does not print: the tool observes progress through callbacks.
 
 #include <cstdint>
@@ -50,6 +51,11 @@ struct TrainOptions {
   int checkpoint_every = 200;
   int validate_every = 500;      ///< 0 = only at the end
   std::string out_dir;           ///< checkpoint.ckpt, log.csv, best.smac, final.smac
+  /// Exponential moving average of the weights (parameters and buffers), from step
+  /// ema_start on: ema = d * ema + (1 - d) * w after every step, started as a copy of the
+  /// weights. Kept in the checkpoint and written as final_ema.smac at the end. 0 = off.
+  double ema_decay = 0.0;
+  int ema_start = 0;
   std::map<std::string, std::string> notes;  ///< provenance written into the model files
 };
 
@@ -93,6 +99,8 @@ class Trainer {
   Batch makeBatch(int step);
   int step() const { return step_; }
   SmacNet& network() { return net_; }
+  /// The moving average of the weights (null until it has started or when off).
+  SmacNet& averagedNetwork() { return ema_; }
   ModelInfo modelInfo() const;
   /// Writes out_dir/checkpoint.ckpt atomically.
   void saveCheckpoint();
@@ -103,11 +111,14 @@ class Trainer {
  private:
   LabeledScan scanAt(std::uint64_t index);
   void writeCsv() const;
+  void updateAverage();
+  ModelInfo averageInfo() const;  ///< modelInfo() with the EMA's decay and start in the notes
   TrainOptions opt_;
   ClassConfig classes_;
   ScanSource source_;
   std::vector<LabeledScan> validation_;
   SmacNet net_{nullptr};
+  SmacNet ema_{nullptr};  ///< moving average of net_'s weights (TrainOptions::ema_decay)
   std::unique_ptr<torch::optim::SGD> optimizer_;
   torch::Tensor class_weights_;
   RangeProjection projection_;
