@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -49,6 +50,20 @@ std::string freshDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   return dir.string();
 }
+// A run of `o` "interrupted" after `stop_at` steps (its checkpoint written), then a new
+// trainer resumed from that checkpoint, not yet run on.
+std::unique_ptr<Trainer> interruptedAndResumed(const TrainOptions& o, const ClassConfig& classes,
+                                               const ScanSource& source, int stop_at) {
+  {
+    Trainer first(o, classes, source, {});
+    first.run({}, stop_at);
+    EXPECT_EQ(first.step(), stop_at);
+  }
+  auto second = std::make_unique<Trainer>(o, classes, source, std::vector<LabeledScan>{});
+  EXPECT_TRUE(second->resume());
+  EXPECT_EQ(second->step(), stop_at);
+  return second;
+}
 }  // namespace
 
 TEST(Training, LossGoesDownOnTinyImages) {
@@ -83,14 +98,8 @@ TEST(Training, ResumeContinuesExactly) {
 
   TrainOptions b = a;
   b.out_dir = freshDir("resumed");
-  {
-    Trainer first(b, classes, source, {});
-    first.run({}, 2);  // "interrupted" after step 2 (checkpoint written)
-    EXPECT_EQ(first.step(), 2);
-  }
-  Trainer second(b, classes, source, {});
-  ASSERT_TRUE(second.resume());
-  EXPECT_EQ(second.step(), 2);
+  const auto resumed = interruptedAndResumed(b, classes, source, 2);
+  Trainer& second = *resumed;
   second.run();
   auto pa = straight.network()->named_parameters();
   for (const auto& p : second.network()->named_parameters())
@@ -162,12 +171,8 @@ TEST(Training, WeightAverageResumesExactly) {
   straight.run();
   TrainOptions b = a;
   b.out_dir = freshDir("ema_resumed");
-  {
-    Trainer first(b, classes, source, {});
-    first.run({}, 3);
-  }
-  Trainer second(b, classes, source, {});
-  ASSERT_TRUE(second.resume());
+  const auto resumed = interruptedAndResumed(b, classes, source, 3);
+  Trainer& second = *resumed;
   ASSERT_TRUE(second.averagedNetwork()) << "the checkpoint of step 3 holds the average";
   second.run();
   auto pa = straight.averagedNetwork()->named_parameters();
