@@ -277,13 +277,6 @@ bool Trainer::resume() {
                               opt_.net.describe() + ")");
   copyWeights(m.net, net_);
   net_->train();
-  // The moving average (checkpoints without one, or a run that turns it on at a resume,
-  // start it at their next step).
-  ema_ = nullptr;
-  if (eb > 0) {
-    LoadedModel avg = parseModel(bytes.substr(off + mb + ob, eb), path + " (weight average)", classes_.numClasses());
-    ema_ = copyOf(avg.net, opt_.net);
-  }
   try {
     torch::serialize::InputArchive ia;
     ia.load_from(bytes.data() + off + mb, ob);
@@ -329,6 +322,13 @@ bool Trainer::resume() {
   if (step_ < 0 || step_ > opt_.steps)
     throw fileError(path, "checkpoint at step " + std::to_string(step_) + " of a run of " +
                               std::to_string(opt_.steps) + " steps");
+  // The moving average, when this run keeps one from here on. Checkpoints without one, or a
+  // run that turns it on at a resume, start it at their next step; --ema-decay 0 drops it.
+  ema_ = nullptr;
+  if (eb > 0 && opt_.ema_decay > 0 && step_ >= opt_.ema_start) {
+    LoadedModel avg = parseModel(bytes.substr(off + mb + ob, eb), path + " (weight average)", classes_.numClasses());
+    ema_ = copyOf(avg.net, opt_.net);
+  }
   // The provenance notes (the command that started the run...) stay those of the start.
   for (const auto& [k, v] : m.info.notes)
     if (k != "step" && k != "seed" && k != "train_seconds") opt_.notes[k] = v;

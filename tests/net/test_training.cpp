@@ -188,6 +188,12 @@ TEST(Training, WeightAverageResumesExactly) {
   EXPECT_NE(ema_a, read(a.out_dir + "/final.smac"));
   const LoadedModel m = readModel(a.out_dir + "/final_ema.smac", classes.numClasses());
   EXPECT_EQ(m.info.notes.at("ema_start"), "1");
+  // Resumed with the average off, the run drops it rather than keeping a frozen one.
+  TrainOptions off = b;
+  off.ema_decay = 0;
+  Trainer third(off, classes, source, {});
+  ASSERT_TRUE(third.resume());
+  EXPECT_FALSE(third.averagedNetwork());
 }
 
 TEST(Training, LearningRateSchedule) {
