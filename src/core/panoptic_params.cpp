@@ -74,6 +74,11 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
     else if (key == "cluster_in_3d") readInto(v, key, p.instance.cluster_in_3d, source);
     else if (key == "per_class") readInto(v, key, p.instance.per_class, source);
     else if (key == "min_points_per_instance") readInto(v, key, p.min_points_per_instance, source);
+    else if (key == "vote_min_share") {
+      readInto(v, key, p.vote_min_share, source);
+      if (!(p.vote_min_share >= 0 && p.vote_min_share <= 1))
+        throw fileError(source, "key 'vote_min_share' must be in [0, 1]");
+    }
     else if (key == "use_knn") readInto(v, key, p.use_knn, source);
     else if (key == "knn_lost_points_only") readInto(v, key, p.knn_lost_points_only, source);
     else if (key == "knn")

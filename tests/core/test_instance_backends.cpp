@@ -319,6 +319,23 @@ TEST(Voting, MajorityClassPerInstance) {
   EXPECT_THROW(majorityVote(bad, {1, 1}), Error);
 }
 
+// With a minimum share, only instances whose majority class holds that share of their
+// points are rewritten; the others keep every point's own class.
+TEST(Voting, MinimumShareLeavesWeakMajoritiesAlone) {
+  const std::vector<std::uint32_t> inst{1, 1, 1, 1, 2, 2, 2, 2, 2, 0};
+  const std::vector<int> sem0{1, 1, 1, 6, 1, 1, 6, 6, 3, 13};  // instance 1: 3 of 4; instance 2: 2 of 5
+  std::vector<int> sem = sem0;
+  majorityVote(sem, inst, 0.5);
+  EXPECT_EQ(sem, (std::vector<int>{1, 1, 1, 1, 1, 1, 6, 6, 3, 13}));
+  sem = sem0;
+  majorityVote(sem, inst, 0.8);  // 3 of 4 is below 0.8: nothing changes
+  EXPECT_EQ(sem, sem0);
+  sem = sem0;
+  majorityVote(sem, inst, 0.0);  // the paper's vote: the lowest of the tied majority in instance 2
+  EXPECT_EQ(sem, (std::vector<int>{1, 1, 1, 1, 1, 1, 1, 1, 1, 13}));
+  EXPECT_THROW(majorityVote(sem, inst, 1.5), Error);
+}
+
 TEST(Voting, RemoveSmallInstancesRenumbers) {
   std::vector<std::uint32_t> inst{5, 5, 5, 9, 2, 2, 0, 2};
   EXPECT_EQ(removeSmallInstances(inst, 3), 2u);

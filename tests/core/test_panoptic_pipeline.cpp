@@ -174,6 +174,15 @@ TEST(PanopticParams, YamlOverridesAndRejectsUnknownKeys) {
   }
   EXPECT_THROW(PanopticParams::parse("knn: {k: many}\n", "t.yaml"), Error);
   EXPECT_THROW(PanopticParams::load("/nonexistent/params.yaml"), Error);
+  EXPECT_DOUBLE_EQ(PanopticParams::parse("vote_min_share: 0.5\n", "t.yaml").vote_min_share, 0.5);
+  EXPECT_DOUBLE_EQ(PanopticParams().vote_min_share, 0.0);
+  try {
+    PanopticParams::parse("vote_min_share: 2\n", "share.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("share.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("vote_min_share"), std::string::npos);
+  }
 }
 
 TEST(PanopticParams, BfsRadiusByClassFromYamlResolvedByName) {

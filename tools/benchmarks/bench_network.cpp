@@ -177,7 +177,7 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
                                      params.knn, params.knn_lost_points_only);
     const Stamp t8 = stamp();
     const std::size_t instances = removeSmallInstances(points.instance, params.min_points_per_instance);
-    majorityVote(points.semantic, points.instance);
+    majorityVote(points.semantic, points.instance, params.vote_min_share);
     const std::vector<std::uint32_t> labels = encodeLabels(points, classes());
     const Stamp t9 = stamp();
     const Stamp* marks[] = {&t0, &t1, &t2, &t3, &t4, &t5, &t6, &t7, &t8, &t9};

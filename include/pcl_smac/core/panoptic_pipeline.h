@@ -27,6 +27,9 @@ namespace pcl_smac {
 struct PanopticParams {
   InstanceParams instance;                ///< backend "smac", cell 0.5 m, K 7, BFS radius 0.75 m.
   std::size_t min_points_per_instance = 5;  ///< Smaller instances are dissolved (instance 0).
+  /// Majority voting rewrites an instance's classes only when its majority class holds at
+  /// least this share of its points (majorityVote); 0 (default) = always, as the paper.
+  double vote_min_share = 0.0;
   bool use_knn = true;                    ///< KNN label transfer (true) or pixel lookup (false).
   /// With use_knn: only the points that lost their pixel to a closer point vote (the
   /// pixel winners keep their own pixel's prediction), about 10x cheaper than RangeNet++'s
@@ -47,7 +50,7 @@ struct PanopticParams {
   /// Reads a YAML file; keys (all optional): backend, cell_size, sma_kernel, bfs_radius,
   /// bfs_radius_by_class: {class name: metres, ...} (bfs_radius without it means that one
   /// radius for every class),
-  /// min_points_per_instance, use_knn, knn_lost_points_only, knn: {k, window, sigma, cutoff},
+  /// min_points_per_instance, vote_min_share, use_knn, knn_lost_points_only, knn: {k, window, sigma, cutoff},
   /// hdbscan: {min_cluster_size, min_samples, allow_single_cluster,
   /// cluster_selection_epsilon},
   /// meanshift: {bandwidth, max_iterations, min_bin_freq}, euclidean_tolerance,

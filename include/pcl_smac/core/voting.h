@@ -11,9 +11,11 @@
 namespace pcl_smac {
 
 /// For each instance id > 0, the most frequent class among its points (ties: the lowest
-/// class id) is written to all of its points. Points of instance 0 keep their class.
-/// Throws pcl_smac::Error when the vectors differ in length or a class id is negative.
-void majorityVote(std::vector<int>& semantic, const std::vector<std::uint32_t>& instance);
+/// class id) is written to all of its points, when it holds at least `min_share` of them
+/// (0, the default: always, as the paper; a weaker majority leaves every point its own
+/// class). Points of instance 0 keep their class. Throws pcl_smac::Error when the vectors
+/// differ in length, a class id is negative or min_share is outside [0, 1].
+void majorityVote(std::vector<int>& semantic, const std::vector<std::uint32_t>& instance, double min_share = 0.0);
 
 /// Sets instance 0 on the points of every instance with fewer than `min_points` points and
 /// renumbers the rest 1..k by lowest point index. Returns k.
