@@ -199,7 +199,7 @@ void PanopticPipeline::finish(const Cloud& cloud, const RangeImage& image, const
   r.points = labelPoints(image, cloud, prediction.semantic, pixel_instance, params_.use_knn, params_.knn,  // every point
                          params_.knn_lost_points_only);
   r.instance_count = removeSmallInstances(r.points.instance, params_.min_points_per_instance);
-  majorityVote(r.points.semantic, r.points.instance, params_.vote_min_share);                                   // fusion
+  majorityVote(r.points.semantic, r.points.instance, params_.vote_min_share);             // fusion
   r.labels = encodeLabels(r.points, classes_);                                            // raw | inst << 16
   r.labelling_ms = msSince(t);
   r.foreground_pixels = fg.pixels.size();
