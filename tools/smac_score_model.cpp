@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
     std::printf("model %s: %s; BFS radius %.2f m\n", model.c_str(), info.config.describe().c_str(),
                 params.instance.bfs_radius);
     for (const auto& [name, r] : params.bfs_radius_by_class) std::printf("  BFS radius of %s: %.2f m\n", name.c_str(), r);
+    for (const auto& [name, k] : params.sma_kernel_by_class)
+      std::printf("  SMA kernel of %s: %d%s\n", name.c_str(), k, k == 0 ? " (no attention)" : "");
     if (sim_scans > 0) {
 #ifdef PCL_SMAC_HAVE_SIM
       sim::SimulatorParams sp;

@@ -72,9 +72,23 @@ class SMACPanopticSegmentation : public PCLBase<PointT> {
   /// BEV cell side in metres. Default 0.5 (paper).
   void setCellSize(float size) { params_.instance.cell_size = size; invalidate(); }
   float getCellSize() const { return params_.instance.cell_size; }
-  /// SMA kernel size K. Default 7 (paper).
-  void setKernelSize(int k) { params_.instance.sma_kernel = k; invalidate(); }
+  /// One SMA kernel size K for every class (clears the per-class kernels). Default 7
+  /// (paper), except the classes of getKernelSizeByClass().
+  void setKernelSize(int k) {
+    params_.instance.sma_kernel = k;
+    params_.sma_kernel_by_class.clear();
+    invalidate();
+  }
   int getKernelSize() const { return params_.instance.sma_kernel; }
+  /// SMA kernel size per thing class by name (0 = no attention: the class's cells keep
+  /// their mean shifted position); the classes not listed use getKernelSize(). Default:
+  /// PanopticParams::defaultSmaKernelByClass() (bicycle 0). An unknown name makes
+  /// segment() fail naming it.
+  void setKernelSizeByClass(const std::map<std::string, int>& kernels) {
+    params_.sma_kernel_by_class = kernels;
+    invalidate();
+  }
+  const std::map<std::string, int>& getKernelSizeByClass() const { return params_.sma_kernel_by_class; }
   /// One BFS radius r in metres for every class (clears the per-class radii). Without a
   /// call, each thing class has its own (getBfsRadiusByClass()); 0.75 for any other.
   void setBfsRadius(float r) {

@@ -44,17 +44,25 @@ std::vector<std::uint32_t> renumberByFirstIndex(const std::vector<int>& labels) 
   return out;
 }
 
-std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
-                                const std::map<int, float>& by_class) {
+std::vector<int> cellMajorityClass(const BevGrid& grid, const std::vector<int>& semantic) {
   std::vector<std::map<int, int>> votes(grid.cellCount());
   for (std::size_t i = 0; i < grid.itemCount(); ++i)
     if (grid.pointCell(i) >= 0) ++votes[static_cast<std::size_t>(grid.pointCell(i))][semantic[i]];
-  std::vector<float> radii(grid.cellCount(), radius);
+  std::vector<int> majority(grid.cellCount(), -1);
   for (std::size_t c = 0; c < votes.size(); ++c) {
-    int best = -1, best_n = 0;
-    for (const auto& [cls, n] : votes[c])
-      if (n > best_n) best = cls, best_n = n;
-    const auto it = by_class.find(best);
+    int best_n = 0;
+    for (const auto& [cls, n] : votes[c])  // ascending ids: a tie keeps the smaller
+      if (n > best_n) majority[c] = cls, best_n = n;
+  }
+  return majority;
+}
+
+std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
+                                const std::map<int, float>& by_class) {
+  const std::vector<int> majority = cellMajorityClass(grid, semantic);
+  std::vector<float> radii(grid.cellCount(), radius);
+  for (std::size_t c = 0; c < majority.size(); ++c) {
+    const auto it = by_class.find(majority[c]);
     if (it != by_class.end()) radii[c] = it->second;
   }
   return radii;
@@ -103,7 +111,18 @@ std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, 
   const BevGrid grid(points.shifted_xy, cell_size_, points.features, points.feature_dim, max_cells_);
   const std::vector<float> logits =
       attention ? attention(grid.meanFeatureMatrix(), grid.cellCount()) : std::vector<float>();
-  const std::vector<float> attended = sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_});
+  std::vector<float> attended;
+  if (kernel_by_class_.empty()) {
+    attended = sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_});
+  } else {
+    const std::vector<int> majority = cellMajorityClass(grid, points.semantic);
+    std::vector<int> kernels(grid.cellCount(), kernel_);
+    for (std::size_t c = 0; c < kernels.size(); ++c) {
+      const auto it = kernel_by_class_.find(majority[c]);
+      if (it != kernel_by_class_.end()) kernels[c] = it->second;
+    }
+    attended = sparseMultiDirectionalAttention(grid, logits, kernels);
+  }
   return cellsToPoints(grid, attended, radius_, points.semantic, radius_by_class_);
 }
 
@@ -163,8 +182,12 @@ std::unique_ptr<InstanceBackend> makeInstanceBackend(const InstanceParams& p) {
     if (p.sma_kernel < 1 || p.sma_kernel > InstanceParams::kMaxSmaKernel)
       throw Error("instance backend: SMA kernel size must be in [1, " + std::to_string(InstanceParams::kMaxSmaKernel) +
                   "], got " + std::to_string(p.sma_kernel));
+    for (const auto& [cls, k] : p.sma_kernel_by_class)
+      if (k < 0 || k > InstanceParams::kMaxSmaKernel)
+        throw Error("instance backend: SMA kernel size of class " + std::to_string(cls) + " must be in [0, " +
+                    std::to_string(InstanceParams::kMaxSmaKernel) + "], got " + std::to_string(k));
     return std::make_unique<SmacBackend>(p.cell_size, p.sma_kernel, p.bfs_radius, p.max_bev_cells,
-                                         p.bfs_radius_by_class);
+                                         p.bfs_radius_by_class, p.sma_kernel_by_class);
   }
   if (p.backend == "bfs")
     return std::make_unique<BfsBackend>(p.cell_size, p.bfs_radius, p.max_bev_cells, p.bfs_radius_by_class);

@@ -36,6 +36,8 @@ std::map<std::string, float> PanopticParams::defaultBfsRadiusByClass() {
           {"motorcyclist", 0.6f}, {"bicycle", 0.5f}, {"bicyclist", 0.5f},       {"person", 0.3f}};
 }
 
+std::map<std::string, int> PanopticParams::defaultSmaKernelByClass() { return {{"bicycle", 0}}; }
+
 PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::string& source,
                                      const PanopticParams& base) {
   YAML::Node root;
@@ -50,12 +52,20 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
   // One radius asked for, none per class: that radius for every class.
   const YAML::Node& keys = root;  // const lookups: yaml-cpp's non-const operator[] may add the key
   if (keys["bfs_radius"] && !keys["bfs_radius_by_class"]) p.bfs_radius_by_class.clear();
+  if (keys["sma_kernel"] && !keys["sma_kernel_by_class"]) p.sma_kernel_by_class.clear();  // likewise
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
     if (key == "backend") readInto(v, key, p.instance.backend, source);
     else if (key == "cell_size") readInto(v, key, p.instance.cell_size, source);
     else if (key == "sma_kernel") readInto(v, key, p.instance.sma_kernel, source);
+    else if (key == "sma_kernel_by_class") {
+      p.sma_kernel_by_class.clear();
+      readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
+        readInto(n, key + "." + k, p.sma_kernel_by_class[k], source);
+        return true;
+      });
+    }
     else if (key == "bfs_radius") readInto(v, key, p.instance.bfs_radius, source);
     else if (key == "bfs_radius_by_class") {
       p.bfs_radius_by_class.clear();

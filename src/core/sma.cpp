@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <set>
 #include <string>
 
 #include "pcl_smac/core/error.h"
@@ -208,6 +209,24 @@ std::vector<float> smaAttend(const std::vector<float>& centres, const std::vecto
 std::vector<float> sparseMultiDirectionalAttention(const BevGrid& grid, const std::vector<float>& logits,
                                                    const SmaParams& params) {
   return smaAttend(smaCentres(grid, params.kernel_size), logits, grid.cellCount());
+}
+
+std::vector<float> sparseMultiDirectionalAttention(const BevGrid& grid, const std::vector<float>& logits,
+                                                   const std::vector<int>& cell_kernel) {
+  const std::size_t n = grid.cellCount();
+  if (cell_kernel.size() != n)
+    throw Error("SMA: " + std::to_string(cell_kernel.size()) + " kernel sizes for " + std::to_string(n) + " cells");
+  for (const int k : cell_kernel)
+    if (k != 0) checkKernel(k);
+  std::vector<float> out = grid.meanPositions();  // K = 0
+  const std::set<int> sizes(cell_kernel.begin(), cell_kernel.end());
+  for (const int k : sizes) {
+    if (k == 0) continue;
+    const std::vector<float> attended = sparseMultiDirectionalAttention(grid, logits, SmaParams{k});
+    for (std::size_t c = 0; c < n; ++c)
+      if (cell_kernel[c] == k) out[2 * c] = attended[2 * c], out[2 * c + 1] = attended[2 * c + 1];
+  }
+  return out;
 }
 
 }  // namespace pcl_smac

@@ -174,6 +174,30 @@ TEST(InstanceBackends, BfsRadiusByClassUsesTheSmallerRadiusOfTwoCells) {
   EXPECT_THROW(makeInstanceBackend(p), Error);
 }
 
+TEST(InstanceBackends, SmaKernelByClassLeavesAClassOutOfTheAttention) {
+  // Two class-2 cells at x = 0.25 and 1.25 (1.0 m apart; BFS radius 0.75 m) and, 10 m away,
+  // two class-1 cells with the same gap. With equal weights and K 7, each cell's S and C
+  // windows hold both cells of its pair, so SMA moves each 0.2 m towards the other: 0.6 m
+  // apart, linked. With K 0 (no attention) or K 1 (windows that stop short of the other
+  // cell) for class 2, that pair stays two objects and the class-1 pair is still merged.
+  ForegroundPoints fg;
+  for (float x : {0.25f, 1.25f}) fg.push(x, 0.25f, x, 0, 0, 2);
+  for (float x : {10.25f, 11.25f}) fg.push(x, 0.25f, x, 0, 0, 1);
+  InstanceParams p;
+  p.bfs_radius = 0.75f;
+  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2, 2}));
+  p.sma_kernel_by_class = {{2, 0}};
+  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3, 3}));
+  p.sma_kernel_by_class = {{2, 1}};
+  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3, 3}));
+  p.sma_kernel_by_class = {{1, 0}};
+  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2, 3}));
+  p.sma_kernel_by_class = {{2, -1}};
+  EXPECT_THROW(makeInstanceBackend(p), Error);
+  p.sma_kernel_by_class = {{2, InstanceParams::kMaxSmaKernel + 1}};
+  EXPECT_THROW(makeInstanceBackend(p), Error);
+}
+
 TEST(InstanceBackends, CellRadiusFollowsTheMajorityClassOfItsPoints) {
   // A class-2 cell at x 0.25, 1.0 m from a cell whose first point is class 1 and whose two
   // others are class 2: that cell is class 2.

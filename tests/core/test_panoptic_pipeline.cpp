@@ -214,6 +214,35 @@ TEST(PanopticParams, BfsRadiusByClassFromYamlResolvedByName) {
   EXPECT_THROW(PanopticParams::parse("bfs_radius_by_class: 1.0\n", "t.yaml"), Error);
 }
 
+TEST(PanopticParams, SmaKernelByClassFromYamlResolvedByName) {
+  const PanopticParams p =
+      PanopticParams::parse("sma_kernel: 5\nsma_kernel_by_class: {bicycle: 0, truck: 9}\n", "k.yaml");
+  EXPECT_EQ(p.sma_kernel_by_class, (std::map<std::string, int>{{"bicycle", 0}, {"truck", 9}}));
+  const ClassConfig classes = ClassConfig::loadDefault();
+  const InstanceParams ip = resolveInstanceParams(p, classes);
+  EXPECT_EQ(ip.sma_kernel, 5);
+  EXPECT_EQ(ip.sma_kernel_by_class, (std::map<int, int>{{2, 0}, {4, 9}}));  // bicycle 2, truck 4
+  // The default leaves bicycles out of SMA; resolved through the default class table.
+  EXPECT_EQ(PanopticParams().sma_kernel_by_class, (std::map<std::string, int>{{"bicycle", 0}}));
+  EXPECT_EQ(resolveInstanceParams(PanopticParams(), classes).sma_kernel_by_class, (std::map<int, int>{{2, 0}}));
+  // A stuff class is an error naming the key and the class.
+  PanopticParams q;
+  q.sma_kernel_by_class = {{"road", 0}};
+  try {
+    resolveInstanceParams(q, classes);
+    FAIL() << "road";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sma_kernel_by_class: 'road'"), std::string::npos) << e.what();
+  }
+  // sma_kernel alone: that K for every class; other keys keep the default map.
+  EXPECT_TRUE(PanopticParams::parse("sma_kernel: 7\n", "t.yaml").sma_kernel_by_class.empty());
+  EXPECT_EQ(PanopticParams::parse("bfs_radius: 0.9\n", "t.yaml").sma_kernel_by_class,
+            PanopticParams::defaultSmaKernelByClass());
+  EXPECT_TRUE(PanopticParams::parse("sma_kernel_by_class: {}\n", "t.yaml").sma_kernel_by_class.empty());
+  EXPECT_THROW(PanopticParams::parse("sma_kernel_by_class: {car: wide}\n", "t.yaml"), Error);
+  EXPECT_THROW(PanopticParams::parse("sma_kernel_by_class: 3\n", "t.yaml"), Error);
+}
+
 // Inputs that once broke fuzz_panoptic_params (fuzz/regressions/fuzz_panoptic_params): each
 // must parse and cluster a small scene (under the sanitizer pass: without undefined behaviour;
 // tiny_bfs_radius.yaml, bfs_radius 3.01e-30, overflowed the BFS bucket index).

@@ -123,6 +123,33 @@ TEST(Sma, AttentionIsASoftmaxMixture) {
   EXPECT_NEAR(a[0], x, 1e-5);
 }
 
+TEST(Sma, KernelPerCellTakesEachCellFromItsOwnKernel) {
+  const BevGrid g = randomGrid(5, 300, 4.0f);
+  const std::size_t n = g.cellCount();
+  std::mt19937 rng(9);
+  std::normal_distribution<float> z(0.0f, 2.0f);
+  std::vector<float> logits(n * 5);
+  for (auto& v : logits) v = z(rng);
+  std::vector<int> kernels(n);
+  for (std::size_t c = 0; c < n; ++c) kernels[c] = std::vector<int>{0, 3, 7}[c % 3];
+  const std::vector<float> mixed = sparseMultiDirectionalAttention(g, logits, kernels);
+  const std::vector<float> k3 = sparseMultiDirectionalAttention(g, logits, SmaParams{3});
+  const std::vector<float> k7 = sparseMultiDirectionalAttention(g, logits, SmaParams{7});
+  ASSERT_EQ(mixed.size(), 2 * n);
+  std::size_t moved = 0;
+  for (std::size_t c = 0; c < n; ++c)
+    for (int a = 0; a < 2; ++a) {
+      const float want = kernels[c] == 0 ? g.meanPositions()[2 * c + a] : (kernels[c] == 3 ? k3 : k7)[2 * c + a];
+      EXPECT_EQ(mixed[2 * c + a], want) << "cell " << c << " K " << kernels[c];
+      if (kernels[c] == 7 && k7[2 * c + a] != k3[2 * c + a]) ++moved;
+    }
+  EXPECT_GT(moved, n / 10);  // the two kernels differ, so the check above can tell them apart
+  // One K for every cell is the single-kernel call.
+  EXPECT_EQ(sparseMultiDirectionalAttention(g, logits, std::vector<int>(n, 7)), k7);
+  EXPECT_THROW(sparseMultiDirectionalAttention(g, logits, std::vector<int>(n - 1, 7)), Error);
+  EXPECT_THROW(sparseMultiDirectionalAttention(g, logits, std::vector<int>(n, -1)), Error);
+}
+
 TEST(Sma, BadArgumentsThrow) {
   const BevGrid g(std::vector<float>{0, 0}, 0.5f);
   EXPECT_THROW(smaCentres(g, 0), Error);

@@ -45,6 +45,8 @@ TEST(SMACPanopticSegmentation, DefaultsAreThePapers) {
   EXPECT_EQ(seg.getBfsRadiusByClass(), pcl_smac::PanopticParams::defaultBfsRadiusByClass());
   EXPECT_EQ(seg.getBfsRadiusByClass().size(), 8u);
   EXPECT_FLOAT_EQ(seg.getBfsRadiusByClass().at("person"), 0.3f);
+  // Not the paper's either: bicycles keep their cell means (no SMA), chosen on validation scans.
+  EXPECT_EQ(seg.getKernelSizeByClass(), (std::map<std::string, int>{{"bicycle", 0}}));
   EXPECT_EQ(seg.getInstanceBackend(), "smac");
   EXPECT_EQ(seg.getMinPointsPerInstance(), 5u);
   EXPECT_TRUE(seg.getUseKnn());
@@ -191,6 +193,13 @@ TEST(SMACPanopticSegmentation, ErrorsGiveAnEmptyOutput) {
   EXPECT_TRUE(out.empty());
   seg.setBfsRadius(0.75f);  // one radius for every class: clears the per-class ones
   EXPECT_TRUE(seg.getBfsRadiusByClass().empty());
+  seg.segment(out);
+  EXPECT_EQ(out.size(), s.cloud.size());
+  seg.setKernelSizeByClass({{"road", 0}});  // not a thing class
+  seg.segment(out);
+  EXPECT_TRUE(out.empty());
+  seg.setKernelSize(7);  // one K for every class: clears the per-class ones
+  EXPECT_TRUE(seg.getKernelSizeByClass().empty());
   seg.segment(out);
   EXPECT_EQ(out.size(), s.cloud.size());
   seg.setInstanceBackend("hdbscan");

@@ -10,8 +10,10 @@
 // Only the instance step (clusterForeground) is timed; projection, network and labelling
 // run untimed around it. Each scan's prediction (classes and foreground) is computed once
 // per semantics source and shared by the five backends, so the network runs once per scan.
-// "smac" and "bfs" use one BFS radius (0.75 m) for every class; "smac+radii" and
-// "bfs+radii" the pipeline's per-class radii (PanopticParams::defaultBfsRadiusByClass).
+// "smac" and "bfs" use one BFS radius (0.75 m) for every class and "smac" one SMA kernel (7),
+// as the paper; "smac+radii" and "bfs+radii" the pipeline's per-class radii
+// (PanopticParams::defaultBfsRadiusByClass) and, for smac, its per-class SMA kernels
+// (defaultSmaKernelByClass): the pipeline's defaults.
 // One benchmark iteration = one scan; --scans=N (default 100).
 // After the runs a markdown table gives the median wall and thread-CPU time per scan, the
 // ratio to SMAC on the same semantics (--threads=N limits TBB), and PQ-things (the
@@ -152,7 +154,7 @@ void BM_Instances(benchmark::State& state, const std::string& backend_name, cons
   const bool per_class_radii =
       backend_name.size() > suffix.size() && backend_name.compare(backend_name.size() - suffix.size(), suffix.size(), suffix) == 0;
   params.instance.backend = per_class_radii ? backend_name.substr(0, backend_name.size() - suffix.size()) : backend_name;
-  if (!per_class_radii) params.bfs_radius_by_class.clear();
+  if (!per_class_radii) params.bfs_radius_by_class.clear(), params.sma_kernel_by_class.clear();
   const std::unique_ptr<InstanceBackend> backend = makeInstanceBackend(resolveInstanceParams(params, classes()));
   const RangeProjection projection(SensorParams::hdl64());
   PanopticEvaluator eval(classes());

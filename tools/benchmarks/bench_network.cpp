@@ -139,7 +139,7 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
   params.instance.sma_kernel = backend.info().sma.kernel;
   params.instance.bfs_radius = static_cast<float>(backend.info().bfs_radius);
   const PanopticPipeline pipeline(model.backend, classes(), params, backend.sensor());
-  const InstanceParams radii = resolveInstanceParams(params, classes());  // the per-class BFS radii
+  const InstanceParams radii = resolveInstanceParams(params, classes());  // per-class BFS radii, SMA kernels
   const RangeProjection projection(backend.sensor(), backend.info().normalization);
   PipelineRow& row = g_pipeline[preset];
   row.weights = model.weights;
@@ -160,8 +160,17 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
     const Stamp t4 = stamp();
     const std::vector<float> logits = backend.smaAttentionLogits(grid.meanFeatureMatrix(), grid.cellCount());
     const Stamp t5 = stamp();
-    const std::vector<float> attended =
-        sparseMultiDirectionalAttention(grid, logits, pcl_smac::SmaParams{params.instance.sma_kernel});
+    std::vector<float> attended;
+    if (radii.sma_kernel_by_class.empty()) {
+      attended = sparseMultiDirectionalAttention(grid, logits, pcl_smac::SmaParams{params.instance.sma_kernel});
+    } else {
+      const std::vector<int> majority = cellMajorityClass(grid, fg.points.semantic);
+      std::vector<int> kernels(grid.cellCount(), params.instance.sma_kernel);
+      for (std::size_t c = 0; c < kernels.size(); ++c)
+        if (const auto it = radii.sma_kernel_by_class.find(majority[c]); it != radii.sma_kernel_by_class.end())
+          kernels[c] = it->second;
+      attended = sparseMultiDirectionalAttention(grid, logits, kernels);
+    }
     const Stamp t6 = stamp();
     const float r = params.instance.bfs_radius;
     const std::vector<std::uint32_t> cell_ids =

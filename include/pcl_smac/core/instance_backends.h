@@ -61,6 +61,10 @@ struct InstanceParams {
   /// the majority class of its points), others keep bfs_radius; two cells are linked
   /// within the smaller of their radii. Empty (default): one radius, as in the paper.
   std::map<int, float> bfs_radius_by_class;
+  /// smac: SMA kernel size of the cells of a class (train id -> K, 0 = no attention: the
+  /// cell keeps its mean position, as in bfs; a cell's class is the majority class of its
+  /// points); others keep sma_kernel. Empty (default): one K, as in the paper.
+  std::map<int, int> sma_kernel_by_class;
   /// Most occupied BEV cells (smac, bfs) a scan may produce; more is a pcl_smac::Error
   /// naming both counts, raised when the grid is built. 0 = no limit.
   std::size_t max_bev_cells = kDefaultMaxBevCells;
@@ -73,6 +77,10 @@ struct InstanceParams {
   bool cluster_in_3d = false;    ///< Point backends: use the original z as third coordinate.
   bool per_class = false;        ///< Cluster each semantic class on its own.
 };
+
+/// Majority class of the points of every cell of `grid` (`semantic`: the grid's items'
+/// train ids; ties: the smaller id; -1 for a cell without points).
+std::vector<int> cellMajorityClass(const BevGrid& grid, const std::vector<int>& semantic);
 
 /// BFS radius of every cell of `grid`: that of the majority class of its points (`semantic`:
 /// the grid's items' train ids; ties: the smaller id) in `by_class`, else `radius`. What the
@@ -110,12 +118,14 @@ class BfsBackend : public InstanceBackend {
 class SmacBackend : public InstanceBackend {
  public:
   SmacBackend(float cell_size, int kernel_size, float radius,
-              std::size_t max_cells = InstanceParams::kDefaultMaxBevCells, std::map<int, float> radius_by_class = {})
+              std::size_t max_cells = InstanceParams::kDefaultMaxBevCells, std::map<int, float> radius_by_class = {},
+              std::map<int, int> kernel_by_class = {})
       : cell_size_(cell_size),
         kernel_(kernel_size),
         radius_(radius),
         max_cells_(max_cells),
-        radius_by_class_(std::move(radius_by_class)) {}
+        radius_by_class_(std::move(radius_by_class)),
+        kernel_by_class_(std::move(kernel_by_class)) {}
   std::string name() const override { return "smac"; }
   std::vector<std::uint32_t> cluster(const ForegroundPoints& points, const SmaAttention& attention) const override;
 
@@ -125,6 +135,7 @@ class SmacBackend : public InstanceBackend {
   float radius_;
   std::size_t max_cells_;
   std::map<int, float> radius_by_class_;
+  std::map<int, int> kernel_by_class_;
 };
 
 /// HDBSCAN on the shifted points; noise gets 0.

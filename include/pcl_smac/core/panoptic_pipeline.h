@@ -46,8 +46,19 @@ struct PanopticParams {
   /// car 1.0, truck 1.5, other-vehicle 1.25, motorcycle 0.6, motorcyclist 0.6, bicycle 0.5,
   /// bicyclist 0.5, person 0.3 (metres).
   static std::map<std::string, float> defaultBfsRadiusByClass();
+  /// SMA kernel size per thing class, by class name (smac backend), resolved like
+  /// bfs_radius_by_class into instance.sma_kernel_by_class; 0 = no attention (the cells keep
+  /// their mean shifted position); classes not listed use instance.sma_kernel. The default
+  /// leaves bicycles out of SMA (parked bicycles stand closer than SMA's windows and were
+  /// pulled into one object; docs/clustering.md, "SMA kernel per class"); empty = the
+  /// paper's one K for all.
+  std::map<std::string, int> sma_kernel_by_class = defaultSmaKernelByClass();
+  /// bicycle 0.
+  static std::map<std::string, int> defaultSmaKernelByClass();
 
-  /// Reads a YAML file; keys (all optional): backend, cell_size, sma_kernel, bfs_radius,
+  /// Reads a YAML file; keys (all optional): backend, cell_size, sma_kernel,
+  /// sma_kernel_by_class: {class name: K, ...} (sma_kernel without it means that one K for
+  /// every class), bfs_radius,
   /// bfs_radius_by_class: {class name: metres, ...} (bfs_radius without it means that one
   /// radius for every class),
   /// min_points_per_instance, vote_min_share, use_knn, knn_lost_points_only, knn: {k, window, sigma, cutoff},
@@ -62,9 +73,10 @@ struct PanopticParams {
   static PanopticParams parse(const std::string& yaml_text, const std::string& source);
 };
 
-/// `params.instance` with `params.bfs_radius_by_class` resolved to train ids of `classes`
-/// (added to, and overriding, instance.bfs_radius_by_class). Throws pcl_smac::Error naming
-/// a class that is not a thing class of the table.
+/// `params.instance` with `params.bfs_radius_by_class` and `params.sma_kernel_by_class`
+/// resolved to train ids of `classes` (added to, and overriding, instance.bfs_radius_by_class
+/// and instance.sma_kernel_by_class). Throws pcl_smac::Error naming a class that is not a
+/// thing class of the table.
 InstanceParams resolveInstanceParams(const PanopticParams& params, const ClassConfig& classes);
 
 /// Thing pixels of a prediction as the instance backends' input, with their pixels.

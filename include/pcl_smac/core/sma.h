@@ -58,4 +58,11 @@ std::vector<float> smaAttend(const std::vector<float>& centres, const std::vecto
 std::vector<float> sparseMultiDirectionalAttention(const BevGrid& grid, const std::vector<float>& logits,
                                                    const SmaParams& params = SmaParams());
 
+/// SMA with a kernel size per cell (`cell_kernel`, cellCount entries): each cell gets the
+/// attended position of sparseMultiDirectionalAttention with its own K (the windows still
+/// hold every occupied cell); K = 0 means no attention, the cell keeps its mean position
+/// C_bev. One SMA pass per distinct K >= 1. Throws pcl_smac::Error for a bad size or count.
+std::vector<float> sparseMultiDirectionalAttention(const BevGrid& grid, const std::vector<float>& logits,
+                                                   const std::vector<int>& cell_kernel);
+
 }  // namespace pcl_smac
