@@ -32,9 +32,11 @@ pcl_smac::PanopticResults score(pcl::SMACPanopticSegmentation<pcl::PointXYZI>& s
 }  // namespace
 
 // Stored from `smac_segment data/samples/sim_hdl64.bin OUT.pcd --labels data/samples/sim_hdl64.label --oracle`
-// (default parameters: SMAC, cell 0.5 m, K 7, the per-class BFS radii of
-// PanopticParams::defaultBfsRadiusByClass, KNN for the lost points; with one radius of 0.75 m
-// for every class it was PQ 0.623827, PQ-things 0.316699, mIoU 0.664029).
+// (default parameters: SMAC, cell 0.5 m, K 7 but 0 for bicycles, the per-class BFS radii of
+// PanopticParams::defaultBfsRadiusByClass, KNN vote over every point; with the KNN vote for the
+// lost points only it was PQ 0.640791, PQ-things 0.356989, mIoU 0.664029: under ground-truth
+// semantics the pixel winners' labels are exact and the vote can only blur them; with one
+// radius of 0.75 m for every class and the lost-points vote, PQ 0.623827, PQ-things 0.316699).
 TEST(BundledScan, OracleSemanticsGiveTheStoredScores) {
   pcl_smac::Cloud::Ptr cloud(new pcl_smac::Cloud);
   pcl_smac::readBin(kScan, *cloud);
@@ -44,9 +46,9 @@ TEST(BundledScan, OracleSemanticsGiveTheStoredScores) {
       *cloud, truth, pcl_smac::ClassConfig::loadDefault(), pcl_smac::SensorParams::hdl64()));
   const pcl_smac::PanopticResults r = score(seg, cloud, truth);
   std::printf("[ oracle ] PQ %.6f PQ-things %.6f PQ-stuff %.6f mIoU %.6f\n", r.pq, r.pq_things, r.pq_stuff, r.miou);
-  EXPECT_NEAR(r.pq, 0.640791, 1e-5);
-  EXPECT_NEAR(r.pq_things, 0.356989, 1e-5);
-  EXPECT_NEAR(r.miou, 0.664029, 1e-5);
+  EXPECT_NEAR(r.pq, 0.627445, 1e-5);
+  EXPECT_NEAR(r.pq_things, 0.350864, 1e-5);
+  EXPECT_NEAR(r.miou, 0.652318, 1e-5);
 }
 
 // The shipped model: the expected scores are stored next to the test data as

@@ -31,10 +31,11 @@ struct PanopticParams {
   /// least this share of its points (majorityVote); 0 (default) = always, as the paper.
   double vote_min_share = 0.0;
   bool use_knn = true;                    ///< KNN label transfer (true) or pixel lookup (false).
-  /// With use_knn: only the points that lost their pixel to a closer point vote (the
-  /// pixel winners keep their own pixel's prediction), about 10x cheaper than RangeNet++'s
-  /// vote over every point (false).
-  bool knn_lost_points_only = true;
+  /// With use_knn: false (default) = RangeNet++'s vote over every point, which also
+  /// smooths the pixel winners' labels (PQ +0.007, mIoU +0.002 on validation scans,
+  /// docs/clustering.md); true = only the points that lost their pixel to a closer point
+  /// vote (the winners keep their pixel's prediction), about 7x cheaper.
+  bool knn_lost_points_only = false;
   KnnParams knn;                          ///< k 5, window 5, sigma 1, cutoff 1 m.
   /// BFS radius per thing class, by class name: the pipeline resolves the names against its
   /// class table into instance.bfs_radius_by_class (an unknown or non-thing name is an
