@@ -68,6 +68,17 @@ std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& sem
   return radii;
 }
 
+std::vector<int> cellSmaKernels(const BevGrid& grid, const std::vector<int>& semantic, int kernel,
+                                const std::map<int, int>& by_class) {
+  const std::vector<int> majority = cellMajorityClass(grid, semantic);
+  std::vector<int> kernels(grid.cellCount(), kernel);
+  for (std::size_t c = 0; c < kernels.size(); ++c) {
+    const auto it = by_class.find(majority[c]);
+    if (it != by_class.end()) kernels[c] = it->second;
+  }
+  return kernels;
+}
+
 namespace {
 
 // Cell ids from BFS over per-cell positions (one radius, or one per class), spread to the points.
@@ -111,18 +122,10 @@ std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, 
   const BevGrid grid(points.shifted_xy, cell_size_, points.features, points.feature_dim, max_cells_);
   const std::vector<float> logits =
       attention ? attention(grid.meanFeatureMatrix(), grid.cellCount()) : std::vector<float>();
-  std::vector<float> attended;
-  if (kernel_by_class_.empty()) {
-    attended = sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_});
-  } else {
-    const std::vector<int> majority = cellMajorityClass(grid, points.semantic);
-    std::vector<int> kernels(grid.cellCount(), kernel_);
-    for (std::size_t c = 0; c < kernels.size(); ++c) {
-      const auto it = kernel_by_class_.find(majority[c]);
-      if (it != kernel_by_class_.end()) kernels[c] = it->second;
-    }
-    attended = sparseMultiDirectionalAttention(grid, logits, kernels);
-  }
+  const std::vector<float> attended =
+      kernel_by_class_.empty()
+          ? sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_})
+          : sparseMultiDirectionalAttention(grid, logits, cellSmaKernels(grid, points.semantic, kernel_, kernel_by_class_));
   return cellsToPoints(grid, attended, radius_, points.semantic, radius_by_class_);
 }
 

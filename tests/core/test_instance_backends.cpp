@@ -210,6 +210,11 @@ TEST(InstanceBackends, CellRadiusFollowsTheMajorityClassOfItsPoints) {
             (std::vector<std::uint32_t>{1, 1, 1, 1}));
   EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{2, 0.6f}}).cluster(fg, {}),
             (std::vector<std::uint32_t>{1, 2, 2, 2}));
+  // The SMA kernel of a cell follows the same majority (cells in (y, x) order: x 0.25, then 1.25).
+  const BevGrid grid(fg.shifted_xy, 0.5f);
+  EXPECT_EQ(cellMajorityClass(grid, fg.semantic), (std::vector<int>{2, 2}));
+  EXPECT_EQ(cellSmaKernels(grid, fg.semantic, 7, {{2, 0}}), (std::vector<int>{0, 0}));
+  EXPECT_EQ(cellSmaKernels(grid, fg.semantic, 7, {{1, 0}}), (std::vector<int>{7, 7}));
 }
 
 TEST(InstanceBackends, SmaPullsAStragglerIntoItsObject) {

@@ -160,17 +160,12 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
     const Stamp t4 = stamp();
     const std::vector<float> logits = backend.smaAttentionLogits(grid.meanFeatureMatrix(), grid.cellCount());
     const Stamp t5 = stamp();
-    std::vector<float> attended;
-    if (radii.sma_kernel_by_class.empty()) {
-      attended = sparseMultiDirectionalAttention(grid, logits, pcl_smac::SmaParams{params.instance.sma_kernel});
-    } else {
-      const std::vector<int> majority = cellMajorityClass(grid, fg.points.semantic);
-      std::vector<int> kernels(grid.cellCount(), params.instance.sma_kernel);
-      for (std::size_t c = 0; c < kernels.size(); ++c)
-        if (const auto it = radii.sma_kernel_by_class.find(majority[c]); it != radii.sma_kernel_by_class.end())
-          kernels[c] = it->second;
-      attended = sparseMultiDirectionalAttention(grid, logits, kernels);
-    }
+    const int k = params.instance.sma_kernel;
+    const std::vector<float> attended =
+        radii.sma_kernel_by_class.empty()
+            ? sparseMultiDirectionalAttention(grid, logits, pcl_smac::SmaParams{k})
+            : sparseMultiDirectionalAttention(grid, logits,
+                                              cellSmaKernels(grid, fg.points.semantic, k, radii.sma_kernel_by_class));
     const Stamp t6 = stamp();
     const float r = params.instance.bfs_radius;
     const std::vector<std::uint32_t> cell_ids =

@@ -88,6 +88,11 @@ std::vector<int> cellMajorityClass(const BevGrid& grid, const std::vector<int>& 
 std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
                                 const std::map<int, float>& by_class);
 
+/// SMA kernel size of every cell of `grid`: that of its majority class in `by_class`, else
+/// `kernel` (what the smac backend passes to sparseMultiDirectionalAttention per cell).
+std::vector<int> cellSmaKernels(const BevGrid& grid, const std::vector<int>& semantic, int kernel,
+                                const std::map<int, int>& by_class);
+
 /// An instance clustering algorithm.
 class InstanceBackend {
  public:
