@@ -57,26 +57,31 @@ std::vector<int> cellMajorityClass(const BevGrid& grid, const std::vector<int>& 
   return majority;
 }
 
-std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
-                                const std::map<int, float>& by_class) {
+namespace {
+
+// Per cell: the value of its majority class in `by_class`, else `fallback`.
+template <typename T>
+std::vector<T> valuePerCell(const BevGrid& grid, const std::vector<int>& semantic, T fallback,
+                            const std::map<int, T>& by_class) {
   const std::vector<int> majority = cellMajorityClass(grid, semantic);
-  std::vector<float> radii(grid.cellCount(), radius);
+  std::vector<T> values(grid.cellCount(), fallback);
   for (std::size_t c = 0; c < majority.size(); ++c) {
     const auto it = by_class.find(majority[c]);
-    if (it != by_class.end()) radii[c] = it->second;
+    if (it != by_class.end()) values[c] = it->second;
   }
-  return radii;
+  return values;
+}
+
+}  // namespace
+
+std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
+                                const std::map<int, float>& by_class) {
+  return valuePerCell(grid, semantic, radius, by_class);
 }
 
 std::vector<int> cellSmaKernels(const BevGrid& grid, const std::vector<int>& semantic, int kernel,
                                 const std::map<int, int>& by_class) {
-  const std::vector<int> majority = cellMajorityClass(grid, semantic);
-  std::vector<int> kernels(grid.cellCount(), kernel);
-  for (std::size_t c = 0; c < kernels.size(); ++c) {
-    const auto it = by_class.find(majority[c]);
-    if (it != by_class.end()) kernels[c] = it->second;
-  }
-  return kernels;
+  return valuePerCell(grid, semantic, kernel, by_class);
 }
 
 namespace {
