@@ -59,12 +59,11 @@ std::vector<int> cellMajorityClass(const BevGrid& grid, const std::vector<int>& 
 
 namespace {
 
-// Per cell: the value of its majority class in `by_class`, else `fallback`.
+// Per cell: the value of its majority class (`majority`, cellMajorityClass) in `by_class`,
+// else `fallback`.
 template <typename T>
-std::vector<T> valuePerCell(const BevGrid& grid, const std::vector<int>& semantic, T fallback,
-                            const std::map<int, T>& by_class) {
-  const std::vector<int> majority = cellMajorityClass(grid, semantic);
-  std::vector<T> values(grid.cellCount(), fallback);
+std::vector<T> valuePerCell(const std::vector<int>& majority, T fallback, const std::map<int, T>& by_class) {
+  std::vector<T> values(majority.size(), fallback);
   for (std::size_t c = 0; c < majority.size(); ++c) {
     const auto it = by_class.find(majority[c]);
     if (it != by_class.end()) values[c] = it->second;
@@ -76,22 +75,23 @@ std::vector<T> valuePerCell(const BevGrid& grid, const std::vector<int>& semanti
 
 std::vector<float> cellBfsRadii(const BevGrid& grid, const std::vector<int>& semantic, float radius,
                                 const std::map<int, float>& by_class) {
-  return valuePerCell(grid, semantic, radius, by_class);
+  return valuePerCell(cellMajorityClass(grid, semantic), radius, by_class);
 }
 
 std::vector<int> cellSmaKernels(const BevGrid& grid, const std::vector<int>& semantic, int kernel,
                                 const std::map<int, int>& by_class) {
-  return valuePerCell(grid, semantic, kernel, by_class);
+  return valuePerCell(cellMajorityClass(grid, semantic), kernel, by_class);
 }
 
 namespace {
 
-// Cell ids from BFS over per-cell positions (one radius, or one per class), spread to the points.
+// Cell ids from BFS over per-cell positions (one radius, or one per class by the cells'
+// `majority` classes), spread to the points.
 std::vector<std::uint32_t> cellsToPoints(const BevGrid& grid, const std::vector<float>& cell_xy, float radius,
-                                         const std::vector<int>& semantic, const std::map<int, float>& by_class) {
+                                         const std::vector<int>& majority, const std::map<int, float>& by_class) {
   const std::vector<std::uint32_t> cell_ids =
       by_class.empty() ? radiusBfsComponents(cell_xy, radius)
-                       : radiusBfsComponents(cell_xy, cellBfsRadii(grid, semantic, radius, by_class));
+                       : radiusBfsComponents(cell_xy, valuePerCell(majority, radius, by_class));
   std::vector<int> point_ids(grid.itemCount(), -1);
   for (std::size_t i = 0; i < point_ids.size(); ++i)
     if (grid.pointCell(i) >= 0) point_ids[i] = static_cast<int>(cell_ids[grid.pointCell(i)]);
@@ -119,7 +119,9 @@ void checkFinite(const ForegroundPoints& points, const char* who) {
 std::vector<std::uint32_t> BfsBackend::cluster(const ForegroundPoints& points, const SmaAttention&) const {
   points.validate();
   const BevGrid grid(points.shifted_xy, cell_size_, {}, 0, max_cells_);
-  return cellsToPoints(grid, grid.meanPositions(), radius_, points.semantic, radius_by_class_);
+  const std::vector<int> majority =
+      radius_by_class_.empty() ? std::vector<int>() : cellMajorityClass(grid, points.semantic);
+  return cellsToPoints(grid, grid.meanPositions(), radius_, majority, radius_by_class_);
 }
 
 std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, const SmaAttention& attention) const {
@@ -127,11 +129,15 @@ std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, 
   const BevGrid grid(points.shifted_xy, cell_size_, points.features, points.feature_dim, max_cells_);
   const std::vector<float> logits =
       attention ? attention(grid.meanFeatureMatrix(), grid.cellCount()) : std::vector<float>();
+  // The cells' majority classes, once, for the per-class kernels and radii.
+  const std::vector<int> majority = kernel_by_class_.empty() && radius_by_class_.empty()
+                                        ? std::vector<int>()
+                                        : cellMajorityClass(grid, points.semantic);
   const std::vector<float> attended =
       kernel_by_class_.empty()
           ? sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_})
-          : sparseMultiDirectionalAttention(grid, logits, cellSmaKernels(grid, points.semantic, kernel_, kernel_by_class_));
-  return cellsToPoints(grid, attended, radius_, points.semantic, radius_by_class_);
+          : sparseMultiDirectionalAttention(grid, logits, valuePerCell(majority, kernel_, kernel_by_class_));
+  return cellsToPoints(grid, attended, radius_, majority, radius_by_class_);
 }
 
 std::vector<std::uint32_t> HdbscanBackend::cluster(const ForegroundPoints& points, const SmaAttention&) const {
