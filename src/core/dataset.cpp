@@ -95,4 +95,32 @@ std::string predictionPath(const std::string& pred_root, int sequence, const std
   return sequenceFilePath(pred_root, sequence, "predictions", name, ".label");
 }
 
+std::vector<ScanFile> listScanFiles(const std::string& root) {
+  std::vector<ScanFile> out;
+  const auto labelled = [&](const fs::path& dir, const std::string& id_prefix) {
+    for (const auto& name : listStems((dir / "velodyne").string(), ".bin")) {
+      const fs::path label = dir / "labels" / (name + ".label");
+      out.push_back({(dir / "velodyne" / (name + ".bin")).string(), fs::exists(label) ? label.string() : "",
+                     id_prefix + name});
+    }
+  };
+  std::error_code ec;
+  if (fs::is_directory(fs::path(root) / "sequences", ec)) {
+    const SemanticKittiDataset ds(root);
+    for (const int s : ds.sequences())
+      labelled(fs::path(root) / "sequences" / sequenceName(s), sequenceName(s) + "/");
+  } else if (fs::is_directory(fs::path(root) / "velodyne", ec)) {
+    labelled(fs::path(root), "");
+  } else if (fs::is_directory(root, ec)) {
+    for (const char* ext : {".bin", ".pcd"})
+      for (const auto& name : listStems(root, ext)) out.push_back({(fs::path(root) / (name + ext)).string(), "", name});
+    std::sort(out.begin(), out.end(), [](const ScanFile& a, const ScanFile& b) { return a.scan < b.scan; });
+  } else {
+    throw fileError(root, "no such directory");
+  }
+  if (out.empty())
+    throw fileError(root, "holds no scans (expected sequences/NN/velodyne/*.bin, velodyne/*.bin, or *.bin / *.pcd files)");
+  return out;
+}
+
 }  // namespace pcl_smac

@@ -42,3 +42,41 @@ TEST(Dataset, SequenceListsParse) {
   EXPECT_THROW(parseSequenceList(""), Error);
   EXPECT_THROW(parseSequenceList("5-2"), Error);
 }
+
+TEST(Dataset, ListsScanFilesInAllThreeLayouts) {
+  namespace fs = std::filesystem;
+  pcl_smac_test::ScratchDir dir;
+  Cloud one;
+  one.push_back(pcl::PointXYZI(1.0f));
+  const fs::path kitti = dir.path() / "kitti", flat = dir.path() / "flat", plain = dir.path() / "plain";
+  fs::create_directories(kitti / "sequences/03/velodyne");
+  fs::create_directories(kitti / "sequences/03/labels");
+  writeBin((kitti / "sequences/03/velodyne/000007.bin").string(), one);
+  writeLabels((kitti / "sequences/03/labels/000007.label").string(), {10});
+  fs::create_directories(flat / "velodyne");
+  fs::create_directories(flat / "labels");
+  writeBin((flat / "velodyne/000001.bin").string(), one);
+  writeBin((flat / "velodyne/000000.bin").string(), one);
+  writeLabels((flat / "labels/000000.label").string(), {40});
+  fs::create_directories(plain);
+  writeBin((plain / "b.bin").string(), one);
+  writeBin((plain / "a.bin").string(), one);
+
+  const auto k = listScanFiles(kitti.string());
+  ASSERT_EQ(k.size(), 1u);
+  EXPECT_EQ(k[0].id, "03/000007");
+  EXPECT_EQ(k[0].labels, (kitti / "sequences/03/labels/000007.label").string());
+  const auto f = listScanFiles(flat.string());
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].id, "000000");
+  EXPECT_FALSE(f[0].labels.empty());
+  EXPECT_TRUE(f[1].labels.empty());  // 000001 has no label file
+  const auto p = listScanFiles(plain.string());
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].id, "a");
+  EXPECT_TRUE(p[0].labels.empty());
+
+  fs::create_directories(dir.path() / "empty");
+  EXPECT_THROW(listScanFiles((dir.path() / "empty").string()), Error);
+  EXPECT_THROW(listScanFiles((dir.path() / "missing").string()), Error);
+}

@@ -33,6 +33,19 @@ class SemanticKittiDataset {
   std::string root_;
 };
 
+/// One scan file of a dataset, with its labels when it has them.
+struct ScanFile {
+  std::string scan;    ///< Path of the point cloud (.bin or .pcd).
+  std::string labels;  ///< Path of its .label file, empty when it has none.
+  std::string id;      ///< "NN/name" in the SemanticKITTI layout, the file stem otherwise.
+};
+
+/// Every scan under `root`, sorted, in any of three layouts: SemanticKITTI
+/// (`root/sequences/NN/velodyne/*.bin` with `labels/*.label`), flat (`root/velodyne/*.bin`
+/// with `root/labels/*.label`), or a plain folder of `.bin` / `.pcd` files (no labels).
+/// Throws pcl_smac::Error naming `root` when it holds none of them.
+std::vector<ScanFile> listScanFiles(const std::string& root);
+
 /// `<pred_root>/sequences/NN/predictions/<name>.label`.
 std::string predictionPath(const std::string& pred_root, int sequence, const std::string& name);
 /// `<root>/sequences/NN/<kind>/<name><extension>` for any per-sequence folder.
