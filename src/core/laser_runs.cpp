@@ -18,7 +18,7 @@ std::vector<LaserRun> splitLaserRuns(const Cloud& cloud, std::size_t min_points)
   };
   for (std::size_t i = 1; i < cloud.size(); ++i) {
     const double yaw = std::atan2(cloud[i].y, cloud[i].x);
-    if (yaw - previous < -M_PI) close(i);
+    if (previous < 0.0 && yaw >= 0.0 && yaw - previous < M_PI) close(i);
     previous = yaw;
   }
   close(cloud.size());
