@@ -35,17 +35,19 @@ void print(const char* what, const PanopticResults& r) {
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_score_model", [&]() {
-    std::string model, kitti, params_file;
+    std::string model, params_file;
+    std::vector<std::string> kitti;
     int sim_scans = 0, threads = 2;
     unsigned long long seed0 = 2000000000ULL;
     float bfs_radius = -1;
     bool use_knn = true;
-    po::options_description opts("Usage: smac_score_model MODEL.smac [--sim N] [--kitti ROOT] [options]");
+    po::options_description opts("Usage: smac_score_model MODEL.smac [--sim N] [--kitti ROOT ...] [options]");
     opts.add_options()("help,h", "show this help")
         ("model", po::value(&model), "model file")
         ("sim", po::value(&sim_scans)->default_value(0), "number of held-out simulated scans")
         ("sim-seed", po::value(&seed0)->default_value(2000000000ULL), "first simulator seed (training uses 1..1e9, its validation 1e9..)")
-        ("kitti", po::value(&kitti), "SemanticKITTI root: score every labelled scan")
+        ("kitti", po::value(&kitti)->multitoken(),
+         "roots of real labelled scans (SemanticKITTI or flat velodyne/labels layout), one row each and pooled")
         ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "one BFS radius for every class (default: the pipeline's per-class radii, the model's for the rest)")
         ("knn", po::value(&use_knn)->default_value(true), "KNN label transfer to points (else pixel lookup)")
         ("params", po::value(&params_file), "pipeline parameters YAML (PanopticParams keys), applied last")
@@ -80,6 +82,7 @@ int main(int argc, char** argv) {
 #ifdef PCL_SMAC_HAVE_SIM
       sim::SimulatorParams sp;
       sp.sensor = info.sensor;
+      sp.deskew = !info.sensor.lasers.empty();  // a fitted sensor: simulated like SemanticKITTI's scans
       const sim::Simulator simulator(sp);
       PanopticEvaluator evaluator(classes);
       double net_ms = 0, post_ms = 0;
@@ -100,17 +103,24 @@ int main(int argc, char** argv) {
 #endif
     }
     if (!kitti.empty()) {
-      SemanticKittiDataset ds(kitti);
-      PanopticEvaluator evaluator(classes);
-      for (const int s : ds.sequences())
-        for (const auto& name : ds.scanNames(s)) {
-          if (!ds.hasLabels(s, name)) continue;
+      PanopticEvaluator pooled(classes);
+      for (const std::string& root : kitti) {
+        PanopticEvaluator evaluator(classes);
+        std::size_t found = 0;
+        for (const ScanFile& f : listScanFiles(root)) {
+          if (f.labels.empty()) continue;
+          ++found;
           Cloud cloud;
-          readBin(ds.scanPath(s, name), cloud);
-          const auto gt = readLabels(ds.labelPath(s, name), static_cast<long long>(cloud.size()));
-          evaluator.addScan(pipeline.segment(cloud).labels, gt, "prediction", ds.labelPath(s, name));
+          readCloud(f.scan, cloud);
+          const auto gt = readLabels(f.labels, static_cast<long long>(cloud.size()));
+          const auto labels = pipeline.segment(cloud).labels;
+          evaluator.addScan(labels, gt, "prediction", f.labels);
+          pooled.addScan(labels, gt, "prediction", f.labels);
         }
-      print(("SemanticKITTI " + kitti).c_str(), evaluator.results());
+        if (found == 0) throw fileError(root, "holds no labelled scans");
+        print(("real " + root).c_str(), evaluator.results());
+      }
+      if (kitti.size() > 1) print("real, pooled", pooled.results());
     }
     return 0;
   });

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
         ("mode", po::value(&mode)->default_value("independent"),
          "independent: a new scene per scan; drive: the ego drives through one scene per sequence")
         ("rolling-shutter", po::bool_switch(), "fire columns over the sweep while everything moves")
+        ("deskew", po::bool_switch(), "rolling shutter, then every point in the frame at the sweep's start (SemanticKITTI)")
         ("pcd", po::bool_switch(&pcd), "also write pcd/NNNNNN.pcd (PointXYZI, binary compressed)")
         ("threads", po::value(&threads)->default_value(0), "worker threads (0: all cores)");
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
     sim::SimulatorParams params;
     params.sensor = SensorParams::fromNameOrFile(sensor_name);
     params.rolling_shutter = (*vm)["rolling-shutter"].as<bool>();
+    params.deskew = (*vm)["deskew"].as<bool>();
     const sim::Simulator simulator(params);
     const bool drive = mode == "drive";
 
@@ -101,7 +103,8 @@ int main(int argc, char** argv) {
     if (ec) throw fileError(out, "cannot create the output directory: " + ec.message());
     std::ostringstream manifest;
     manifest << "generator: smac_simulate\nseed: " << seed << "\nsensor: " << params.sensor.name << "\nmode: " << mode
-             << "\nrolling_shutter: " << (params.rolling_shutter ? "true" : "false") << "\n";
+             << "\nrolling_shutter: " << (params.rolling_shutter ? "true" : "false")
+             << "\ndeskew: " << (params.deskew ? "true" : "false") << "\n";
     // A drive's scene depends on its length; independent scans do not (more can be added later).
     if (drive) manifest << "scans: " << scans << "\n";
     const std::string manifest_path = (fs::path(out) / "simulation.yaml").string();

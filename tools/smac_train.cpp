@@ -22,10 +22,9 @@
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/net/backend.h"
 #include "pcl_smac/net/trainer.h"
+#include "pcl_smac/net/model_io.h"
 #include "pcl_smac/net/training_plot.h"
-#ifdef PCL_SMAC_HAVE_SIM
-#include "pcl_smac/sim/simulator.h"
-#endif
+#include "train/training_sources.h"
 
 namespace po = boost::program_options;
 using namespace pcl_smac;
@@ -45,29 +44,6 @@ void appendInvocation(const std::string& path, int step, const std::string& comm
 // Validation seeds start here; training draws seeds 1 .. steps*batch/reuse (far below).
 constexpr std::uint64_t kValidationSeedBase = 1000000000ULL;
 
-struct KittiFrame {
-  std::string scan, label;
-};
-
-std::vector<KittiFrame> kittiFrames(const std::string& root, const std::vector<int>& sequences) {
-  SemanticKittiDataset ds(root);
-  std::vector<KittiFrame> frames;
-  const auto present = ds.sequences();
-  for (const int s : sequences) {
-    if (std::find(present.begin(), present.end(), s) == present.end()) continue;
-    for (const auto& name : ds.scanNames(s))
-      if (ds.hasLabels(s, name)) frames.push_back({ds.scanPath(s, name), ds.labelPath(s, name)});
-  }
-  return frames;
-}
-
-net::LabeledScan readFrame(const KittiFrame& f) {
-  net::LabeledScan s;
-  readBin(f.scan, s.cloud);
-  s.labels = readLabels(f.label, static_cast<long long>(s.cloud.size()));
-  return s;
-}
-
 std::string formatScores(const PanopticResults& s) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "PQ %.3f  PQ-th %.3f  PQ-st %.3f  mIoU %.3f", s.pq, s.pq_things, s.pq_stuff, s.miou);
@@ -79,13 +55,21 @@ std::string formatScores(const PanopticResults& s) {
 int main(int argc, char** argv) {
   return tools::runTool("smac_train", [&]() {
     net::TrainOptions o;
-    std::string out, kitti, preset, shape, sensor_name, config_path, real_dir;
+    std::string out, kitti, preset, shape, sensor_name, config_path, real_dir, init;
+    std::vector<std::string> finetune;
     int val_scans = 20, width = 0;
-    bool resume = false;
+    double sim_share = 0.5;
+    bool resume = false, randomize = true;
     po::options_description opts("Usage: smac_train --out DIR [--kitti ROOT] [options]");
     opts.add_options()("help,h", "show this help")
         ("out", po::value(&out), "run directory (checkpoint.ckpt, log.csv, best.smac, final.smac, curves.png)")
         ("kitti", po::value(&kitti), "train on the YAML's train split of this SemanticKITTI root (default: simulator)")
+        ("finetune", po::value(&finetune)->multitoken(),
+         "train on every labelled frame of these roots (SemanticKITTI, flat velodyne/labels), mixed with simulated scans")
+        ("sim-share", po::value(&sim_share)->default_value(0.5), "with --finetune: share of training scans from the simulator")
+        ("init", po::value(&init), "start from this model's weights and architecture (warm start, fine-tuning)")
+        ("randomize", po::value(&randomize)->default_value(true),
+         "domain randomisation of the simulated scans (sensor height, pitch, roll, laser jitter, drop, remission gain and gamma)")
         ("resume", po::bool_switch(&resume), "continue from DIR/checkpoint.ckpt (exactly)")
         ("steps", po::value(&o.steps)->default_value(4000), "optimisation steps")
         ("batch", po::value(&o.batch)->default_value(2), "crops per step")
@@ -126,6 +110,13 @@ int main(int argc, char** argv) {
     o.net = net::NetConfig::preset(preset);
     if (width > 0) o.net.base_width = width;
     o.net.clsa_shape = net::parseNeighbourhoodShape(shape);
+    std::optional<net::LoadedModel> initial;
+    if (!init.empty()) {
+      initial = net::readModel(init, ClassConfig::loadDefault().numClasses());
+      o.net = initial->info.config;  // the architecture of the weights
+      o.notes["init"] = init;
+    }
+    if (!kitti.empty() && !finetune.empty()) throw tools::UsageError{"--kitti and --finetune exclude each other"};
     o.sensor = SensorParams::fromNameOrFile(sensor_name);
     const ClassConfig classes = ClassConfig::loadDefault();
     {
@@ -136,44 +127,39 @@ int main(int argc, char** argv) {
 
     net::ScanSource source;
     std::vector<net::LabeledScan> validation;
+    sim::SimulatorParams sp;
+    sp.sensor = o.sensor;
+    sp.deskew = !o.sensor.lasers.empty();  // a fitted sensor is simulated like SemanticKITTI's deskewed scans
+    const sim::DomainRandomization dr = randomize ? sim::DomainRandomization{} : sim::DomainRandomization::none();
     if (!kitti.empty()) {
-      const auto frames = kittiFrames(kitti, classes.split("train"));
+      const auto frames = tools::splitFrames(kitti, classes.split("train"));
       if (frames.empty()) throw fileError(kitti, "no labelled scans in the train split sequences");
-      const std::uint64_t seed = o.seed;
-      source = [frames, seed](std::uint64_t index) {
-        // A fresh permutation of the frames for every pass.
-        const std::uint64_t n = frames.size(), epoch = index / n;
-        std::vector<std::size_t> perm(n);
-        std::iota(perm.begin(), perm.end(), 0);
-        std::mt19937_64 rng(seed * 7919 + epoch);
-        std::shuffle(perm.begin(), perm.end(), rng);
-        return readFrame(frames[perm[index % n]]);
-      };
-      for (const auto& f : kittiFrames(kitti, classes.split("valid"))) {
+      source = tools::framesSource(frames, o.seed);
+      for (const auto& f : tools::splitFrames(kitti, classes.split("valid"))) {
         if (static_cast<int>(validation.size()) >= val_scans) break;
-        validation.push_back(readFrame(f));
+        validation.push_back(tools::readLabelledScan(f));
       }
       o.notes["data"] = "SemanticKITTI " + kitti;
     } else {
-#ifdef PCL_SMAC_HAVE_SIM
-      sim::SimulatorParams sp;
-      sp.sensor = o.sensor;
-      auto simulator = std::make_shared<sim::Simulator>(sp);
-      source = [simulator](std::uint64_t index) {
-        const auto s = simulator->scan(index + 1);
-        return net::LabeledScan{s.cloud, s.labels};
-      };
+      source = tools::simulatorSource(sp, dr);
+      o.notes["data"] = "simulator (train seeds 1.., validation seeds " + std::to_string(kValidationSeedBase) + "..)" +
+                        (randomize ? ", domain randomisation" : "");
+      if (!finetune.empty()) {
+        const auto frames = tools::labelledFrames(finetune);
+        source = tools::mixedSource(tools::framesSource(frames, o.seed), source, sim_share, o.seed);
+        std::string roots;
+        for (const auto& r : finetune) roots += (roots.empty() ? "" : ", ") + r;
+        o.notes["data"] += "; " + std::to_string(frames.size()) + " real frames of " + roots + " (simulated share " +
+                           std::to_string(sim_share) + ")";
+      }
+      const sim::Simulator simulator(sp);
       tools::ProgressBar bar("validation scans", static_cast<std::size_t>(val_scans), "scan");
       for (int i = 0; i < val_scans; ++i) {
-        const auto s = simulator->scan(kValidationSeedBase + i);
+        const auto s = simulator.scan(kValidationSeedBase + i);
         validation.push_back(net::LabeledScan{s.cloud, s.labels});
         bar.advance();
       }
       bar.finish();
-      o.notes["data"] = "simulator (train seeds 1.., validation seeds " + std::to_string(kValidationSeedBase) + "..)";
-#else
-      throw Error("this build has no simulator (pcl_smac_sim); pass --kitti ROOT");
-#endif
     }
 
     net::Trainer trainer(o, classes, source, std::move(validation));
@@ -182,6 +168,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "resumed at step %d\n", trainer.step());
     } else if (trainer.resume()) {
       throw fileError(out, "already holds a checkpoint; pass --resume or choose another --out");
+    } else if (initial) {
+      net::copyWeights(initial->net, trainer.network());
     }
     // On record once this invocation has written something (its first checkpoint, or the end
     // of a run that had nothing left to do), so a run that fails on its data leaves nothing.
@@ -222,13 +210,10 @@ int main(int argc, char** argv) {
       const std::string model_path = out + (std::filesystem::exists(out + "/best.smac") ? "/best.smac" : "/final.smac");
       auto backend = std::make_shared<net::NetBackend>(net::readModel(model_path, classes.numClasses()), model_path);
       const PanopticPipeline pipeline(backend, classes, trainer.pipelineParams(), o.sensor);
-      SemanticKittiDataset ds(real_dir);
-      for (const int s : ds.sequences())
-        for (const auto& name : ds.scanNames(s)) {
-          if (!ds.hasLabels(s, name)) continue;
-          const auto scan = readFrame({ds.scanPath(s, name), ds.labelPath(s, name)});
-          evaluator.addScan(pipeline.segment(scan.cloud).labels, scan.labels);
-        }
+      for (const ScanFile& f : tools::labelledFrames({real_dir})) {
+        const auto scan = tools::readLabelledScan(f);
+        evaluator.addScan(pipeline.segment(scan.cloud).labels, scan.labels);
+      }
       std::printf("real frames (%s, %s): %s\n", real_dir.c_str(), model_path.c_str(),
                   formatScores(evaluator.results()).c_str());
     }

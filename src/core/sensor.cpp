@@ -5,7 +5,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/error.h"
+#include "sensor_calibration_yaml.h"
 
 namespace pcl_smac {
 namespace {
@@ -79,10 +81,17 @@ SensorParams SensorParams::os1_128() {
   return s;
 }
 
-std::vector<std::string> SensorParams::presetNames() { return {"hdl64", "hdl32", "vlp16", "os1-128"}; }
+SensorParams SensorParams::hdl64Fitted() {
+  SensorParams s = load(dataFile("sensors/hdl64.yaml"));
+  s.name = "hdl64";
+  return s;
+}
+
+std::vector<std::string> SensorParams::presetNames() { return {"hdl64", "hdl64-spec", "hdl32", "vlp16", "os1-128"}; }
 
 SensorParams SensorParams::preset(const std::string& name) {
-  if (name == "hdl64" || name == "hdl-64e" || name == "kitti") return hdl64();
+  if (name == "hdl64" || name == "hdl-64e" || name == "kitti") return hdl64Fitted();
+  if (name == "hdl64-spec") return hdl64();
   if (name == "hdl32" || name == "hdl-32e" || name == "nuscenes") return hdl32();
   if (name == "vlp16" || name == "vlp-16") return vlp16();
   if (name == "os1-128" || name == "os1_128" || name == "os128" || name == "ouster128") return os1_128();
@@ -115,10 +124,13 @@ SensorParams SensorParams::load(const std::string& path) {
     get("min_range", s.min_range);
     get("max_range", s.max_range);
     get("mount_height", s.mount_height);
+    get("mount_pitch_deg", s.mount_pitch_deg);
+    get("mount_roll_deg", s.mount_roll_deg);
     get("beam_elevations_deg", s.beam_elevations_deg);
     get("range_noise_std", s.range_noise_std);
     get("dropout_rate", s.dropout_rate);
     get("intensity_scale", s.intensity_scale);
+    readSensorCalibration(root, s);
   } catch (const YAML::Exception& e) {
     throw fileError(path, std::string("bad sensor field: ") + e.what());
   } catch (const Error& e) {
@@ -162,10 +174,13 @@ void SensorParams::validate() const {
     throw Error("sensor field of view must satisfy -90 <= fov_down_deg < fov_up_deg <= 90");
   if (!(max_range > min_range) || min_range < 0.0) throw Error("sensor needs 0 <= min_range < max_range");
   if (!(intensity_scale > 0.0)) throw Error("sensor intensity_scale must be positive");
+  if (!(std::abs(mount_pitch_deg) <= 30.0 && std::abs(mount_roll_deg) <= 30.0))
+    throw Error("sensor mount_pitch_deg and mount_roll_deg must be within 30 deg");
   if (range_noise_std < 0.0 || dropout_rate < 0.0 || dropout_rate >= 1.0)
     throw Error("sensor noise parameters out of range");
   for (double e : beam_elevations_deg)
     if (!std::isfinite(e)) throw Error("sensor beam elevations must be finite");
+  validateSensorCalibration(*this);
 }
 
 }  // namespace pcl_smac

@@ -34,14 +34,82 @@ struct RayRandom {
 // angle (KITTI remission is calibrated and nearly flat in angle; grazing hits are darker).
 float apparentReflectivity(float albedo, float cos_incidence) { return albedo * (0.55f + 0.45f * cos_incidence); }
 
+
+// Pose steps over a sweep with fitted lasers (their firing times do not fall on image columns).
+constexpr int kPoseSteps = 4096;
+
+// One ray of the sweep in the sensor frame at its firing time.
+struct Firing {
+  Eigen::Vector3f origin;     // the laser's origin
+  Eigen::Vector3f direction;  // unit
+  float time;                 // fraction of the sweep period at which it fires
+  float drop_rate;            // the laser's own share of lost returns
+  std::uint64_t index;        // key of its random draws
+};
+
+Eigen::Matrix3f mountRotation(const SensorParams& sensor) {
+  return (Eigen::AngleAxisf(static_cast<float>(sensor.mount_pitch_deg * M_PI / 180.0), Eigen::Vector3f::UnitY()) *
+          Eigen::AngleAxisf(static_cast<float>(sensor.mount_roll_deg * M_PI / 180.0), Eigen::Vector3f::UnitX()))
+      .toRotationMatrix();
+}
+
+std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) {
+  const int width = sensor.width;
+  std::vector<Firing> out;
+  if (sensor.lasers.empty()) {
+    const std::vector<double> elevations = sensor.beamElevationsDeg();
+    const float yaw_step = static_cast<float>(2.0 * M_PI / width);
+    out.reserve(elevations.size() * static_cast<std::size_t>(width));
+    for (std::size_t b = 0; b < elevations.size(); ++b) {
+      const float el = static_cast<float>(elevations[b] * M_PI / 180.0);
+      const float ce = std::cos(el), se = std::sin(el);
+      for (int c = 0; c < width; ++c) {
+        const std::uint64_t i = b * static_cast<std::uint64_t>(width) + static_cast<std::uint64_t>(c);
+        const double yaw = M_PI * (1.0 - 2.0 * (c + 0.5) / width);
+        const float cyaw = static_cast<float>(std::cos(yaw)), syaw = static_cast<float>(std::sin(yaw));
+        const float d = -0.8f * yaw_step * (static_cast<float>((mix64(key + i) & 0xFFFFu) * (1.0 / 65536.0)) - 0.5f);
+        const float cy = cyaw - d * syaw, sy = syaw + d * cyaw;
+        out.push_back({Eigen::Vector3f::Zero(), Eigen::Vector3f(ce * cy, ce * sy, se),
+                       static_cast<float>((c + 0.5) / width), 0.0f, i});
+      }
+    }
+    return out;
+  }
+  std::uint64_t stride = static_cast<std::uint64_t>(width);
+  for (const LaserGeometry& l : sensor.lasers) stride = std::max<std::uint64_t>(stride, static_cast<std::uint64_t>(l.firings));
+  for (std::size_t b = 0; b < sensor.lasers.size(); ++b) {
+    const LaserGeometry& l = sensor.lasers[b];
+    const int n = l.firings > 0 ? l.firings : width;
+    const double step = 2.0 * M_PI / n;
+    // A real laser fires at a steady rate (its azimuth steps vary by a few percent), at its
+    // own phase relative to the other lasers.
+    const double phase = step * static_cast<double>(mix64(0x1A5E4ull + b) & 0xFFFFu) / 65536.0;
+    for (int c = 0; c < n; ++c) {
+      const std::uint64_t i = b * stride + static_cast<std::uint64_t>(c);
+      const double jitter = 0.1 * step * ((mix64(key + i) & 0xFFFFu) * (1.0 / 65536.0) - 0.5);
+      const double yaw = std::remainder(c * step + phase + jitter, 2.0 * M_PI);
+      const double el = (l.elevation_deg + l.sin_deg * std::sin(yaw) + l.cos_deg * std::cos(yaw)) * M_PI / 180.0;
+      // The sensor spins clockwise (azimuth falling with time) and the sweep starts facing forward.
+      const double turned = std::fmod(2.0 * M_PI - (c * step + phase), 2.0 * M_PI) / (2.0 * M_PI);
+      double drop = l.drop_rate;
+      if (!l.sector_drop.empty()) {
+        const double sector = (yaw + M_PI) / (2.0 * M_PI) * static_cast<double>(l.sector_drop.size());
+        drop = l.sector_drop[std::min(l.sector_drop.size() - 1, static_cast<std::size_t>(std::max(0.0, sector)))];
+      }
+      out.push_back({Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(l.origin_z)),
+                     Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(yaw)),
+                                     static_cast<float>(std::cos(el) * std::sin(yaw)), static_cast<float>(std::sin(el))),
+                     static_cast<float>(turned), static_cast<float>(drop), i});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const SweepTiming& timing,
                         std::uint64_t noise_seed, const StaticGeometry* prebuilt) {
   sensor.validate();
-  const int width = sensor.width;
-  const std::vector<double> elevations = sensor.beamElevationsDeg();
-  const int beams = static_cast<int>(elevations.size());
   const float h = static_cast<float>(sensor.mount_height);
   const std::uint64_t key = mix64(noise_seed ^ 0xC0FFEEull);
 
@@ -54,97 +122,99 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
   const TriangleMesh* end = timing.rolling_shutter ? &moving_end : nullptr;
   const RayCaster caster = prebuilt ? RayCaster(*prebuilt, &moving_begin, end) : RayCaster(scene.static_mesh, &moving_begin, end);
 
-  // Sensor pose per column (one pose for all columns without a rolling shutter).
-  std::vector<Eigen::Affine3f> column_pose(static_cast<std::size_t>(width));
-  for (int c = 0; c < width; ++c) {
-    const double t = timing.rolling_shutter ? timing.start + timing.period * (c + 0.5) / width : timing.start;
-    if (!timing.rolling_shutter && c > 0) {
-      column_pose[c] = column_pose[0];
-      continue;
-    }
-    column_pose[c] = scene.egoPoseAt(t) * Eigen::Translation3f(0, 0, h);
+  // The firings of the sweep, beam by beam from the top beam. Without fitted lasers: the
+  // KITTI column order (column 0 looks backwards, yaw = +pi, and yaw decreases with the
+  // column), one firing per image column, each ray's azimuth jittered by up to 0.4 of a
+  // step (the real sensor's firing does not fall on the image grid). With fitted lasers:
+  // each laser's own firings per revolution, written as KITTI stores them (from facing
+  // forward, azimuth rising), elevation tilted with the azimuth, fired from the laser's
+  // own origin.
+  const std::vector<Firing> firings = sweepFirings(sensor, key);
+  // Sensor pose per firing time step (one pose for all firings without a rolling shutter).
+  const int steps = sensor.lasers.empty() ? sensor.width : kPoseSteps;
+  std::vector<Eigen::Affine3f> poses(timing.rolling_shutter ? static_cast<std::size_t>(steps) : 1);
+  const Eigen::Affine3f mount = Eigen::Translation3f(0, 0, h) * mountRotation(sensor);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const double t = timing.rolling_shutter ? timing.start + timing.period * (k + 0.5) / steps : timing.start;
+    poses[k] = scene.egoPoseAt(t) * mount;
   }
+  const auto poseAt = [&](const Firing& fire) -> const Eigen::Affine3f& {
+    if (poses.size() == 1) return poses[0];
+    return poses[std::min<std::size_t>(poses.size() - 1, static_cast<std::size_t>(fire.time * steps))];
+  };
+  // Deskewing (as SemanticKITTI's scans are): every point in the sensor frame at the start
+  // of the sweep instead of the frame at its firing time.
+  const Eigen::Affine3f reference_inverse = (scene.egoPoseAt(timing.start) * mount).inverse();
+  const bool deskew = timing.rolling_shutter && timing.deskew;
 
-  // Rays in the KITTI column order: column 0 looks backwards (yaw = +pi) and the sensor
-  // spins clockwise, so yaw decreases with the column index. Each ray's azimuth is jittered
-  // by up to 0.4 of a step (the real sensor's firing does not fall on the image grid).
-  std::vector<float> cos_yaw(static_cast<std::size_t>(width)), sin_yaw(static_cast<std::size_t>(width));
-  for (int c = 0; c < width; ++c) {
-    const double yaw = M_PI * (1.0 - 2.0 * (c + 0.5) / width);
-    cos_yaw[c] = static_cast<float>(std::cos(yaw));
-    sin_yaw[c] = static_cast<float>(std::sin(yaw));
-  }
-  const float yaw_step = static_cast<float>(2.0 * M_PI / width);
   SimulatedScan scan;
-  scan.cloud.reserve(static_cast<std::size_t>(beams) * width);
-  scan.labels.reserve(static_cast<std::size_t>(beams) * width);
+  scan.cloud.reserve(firings.size());
+  scan.labels.reserve(firings.size());
   const float max_range = static_cast<float>(sensor.max_range), min_range = static_cast<float>(sensor.min_range);
   const float t_far = static_cast<float>(sensor.max_range + 3.0 * sensor.range_noise_std);
   Ray rays[16];
   RayHit hits[16];
-  Eigen::Vector3f local[16];
-  for (int b = 0; b < beams; ++b) {
-    const float el = static_cast<float>(elevations[b] * M_PI / 180.0);
-    const float ce = std::cos(el), se = std::sin(el);
-    for (int c0 = 0; c0 < width; c0 += 16) {
-      const int n = std::min(16, width - c0);
-      for (int k = 0; k < n; ++k) {
-        const int c = c0 + k;
-        const std::size_t i = static_cast<std::size_t>(b) * width + c;
-        const float d = -0.8f * yaw_step * (static_cast<float>((mix64(key + i) & 0xFFFFu) * (1.0 / 65536.0)) - 0.5f);  // small angle
-        const float cy = cos_yaw[c] - d * sin_yaw[c], sy = sin_yaw[c] + d * cos_yaw[c];
-        local[k] = Eigen::Vector3f(ce * cy, ce * sy, se);
-        Ray& r = rays[k];
-        r.origin = column_pose[c].translation();
-        r.direction = column_pose[c].linear() * local[k];
-        r.t_near = min_range;
-        r.t_far = t_far;
-        r.time = timing.rolling_shutter ? static_cast<float>((c + 0.5) / width) : 0.0f;
+  for (std::size_t f0 = 0; f0 < firings.size(); f0 += 16) {
+    const int n = static_cast<int>(std::min<std::size_t>(16, firings.size() - f0));
+    for (int k = 0; k < n; ++k) {
+      const Firing& fire = firings[f0 + k];
+      const Eigen::Affine3f& pose = poseAt(fire);
+      Ray& r = rays[k];
+      r.origin = pose * fire.origin;
+      r.direction = pose.linear() * fire.direction;
+      r.t_near = min_range;
+      r.t_far = t_far;
+      r.time = timing.rolling_shutter ? fire.time : 0.0f;
+    }
+    caster.castPacket(rays, n, hits);
+    for (int k = 0; k < n; ++k) {
+      RayHit hit = hits[k];
+      if (!hit.hit) continue;  // sky or beyond range
+      const Firing& fire = firings[f0 + k];
+      const RayRandom rnd(key, fire.index);
+      const SurfaceTag* tag_ptr =
+          hit.moving ? &moving_begin.tagOfTriangle(hit.triangle) : &scene.static_mesh.tagOfTriangle(hit.triangle);
+      // Through glass, foliage and mesh fences: the ray may go on and return from behind.
+      for (std::uint64_t pass = 0; pass < 3 && tag_ptr->transmission > 0.0f; ++pass) {
+        const float u_pass = static_cast<float>(mix64(rnd.h[2] + pass) & 0xFFFFu) * (1.0f / 65536.0f);
+        if (u_pass >= tag_ptr->transmission) break;
+        Ray through = rays[k];
+        through.t_near = hit.distance + 0.05f;
+        hit = caster.cast(through);
+        if (!hit.hit) break;
+        tag_ptr = hit.moving ? &moving_begin.tagOfTriangle(hit.triangle) : &scene.static_mesh.tagOfTriangle(hit.triangle);
       }
-      caster.castPacket(rays, n, hits);
-      for (int k = 0; k < n; ++k) {
-        RayHit hit = hits[k];
-        if (!hit.hit) continue;  // sky or beyond range
-        const std::size_t i = static_cast<std::size_t>(b) * width + c0 + k;
-        const RayRandom rnd(key, i);
-        const SurfaceTag* tag_ptr =
-            hit.moving ? &moving_begin.tagOfTriangle(hit.triangle) : &scene.static_mesh.tagOfTriangle(hit.triangle);
-        // Through glass, foliage and mesh fences: the ray may go on and return from behind.
-        for (std::uint64_t pass = 0; pass < 3 && tag_ptr->transmission > 0.0f; ++pass) {
-          const float u_pass = static_cast<float>(mix64(rnd.h[2] + pass) & 0xFFFFu) * (1.0f / 65536.0f);
-          if (u_pass >= tag_ptr->transmission) break;
-          Ray through = rays[k];
-          through.t_near = hit.distance + 0.05f;
-          hit = caster.cast(through);
-          if (!hit.hit) break;
-          tag_ptr = hit.moving ? &moving_begin.tagOfTriangle(hit.triangle) : &scene.static_mesh.tagOfTriangle(hit.triangle);
-        }
-        if (!hit.hit) continue;
-        const SurfaceTag& tag = *tag_ptr;
-        if (rnd.uniform(0, 0) < sensor.dropout_rate) continue;
-        if (tag.no_return > 0.0f && rnd.uniform(0, 1) < tag.no_return) continue;
-        const float cos_inc = std::abs(hit.normal.dot(rays[k].direction));
-        const float reflectivity = apparentReflectivity(tag.albedo, cos_inc);
-        // Weak returns fade out with range: the HDL-64E reaches ~120 m at 80 % reflectivity
-        // and ~50 m at 10 %; the received power falls with the square of the range.
-        const float reach = max_range * std::sqrt(std::max(reflectivity, 1e-3f) / 0.8f);
-        if (hit.distance > 0.6f * reach) {
-          const float p_detect = 1.0f / (1.0f + std::exp((hit.distance - reach) / (0.12f * reach)));
-          if (rnd.uniform(0, 2) > p_detect) continue;
-        }
-        const float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
-        if (range < min_range || range > max_range) continue;
-        float remission = reflectivity * (1.0f + 0.15f * rnd.normal(2)) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
-        remission = std::round(std::clamp(remission, 0.0f, 1.0f) * 100.0f) / 100.0f;  // KITTI stores 0.01 steps
-        pcl::PointXYZI p;
-        const Eigen::Vector3f q = local[k] * range;
-        p.x = q.x();
-        p.y = q.y();
-        p.z = q.z();
-        p.intensity = static_cast<float>(remission / sensor.intensity_scale);
-        scan.cloud.push_back(p);
-        scan.labels.push_back(encodePanoptic(tag.semantic, tag.instance));
+      if (!hit.hit) continue;
+      const SurfaceTag& tag = *tag_ptr;
+      if (rnd.uniform(0, 0) < sensor.dropout_rate) continue;
+      if (fire.drop_rate > 0.0f &&
+          static_cast<float>(mix64(rnd.h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f) < fire.drop_rate)
+        continue;
+      if (tag.no_return > 0.0f && rnd.uniform(0, 1) < tag.no_return) continue;
+      const float cos_inc = std::abs(hit.normal.dot(rays[k].direction));
+      const float reflectivity = apparentReflectivity(tag.albedo, cos_inc);
+      // Weak returns fade out with range: the HDL-64E reaches ~120 m at 80 % reflectivity
+      // and ~50 m at 10 %; the received power falls with the square of the range.
+      const float reach = max_range * std::sqrt(std::max(reflectivity, 1e-3f) / 0.8f);
+      if (hit.distance > 0.6f * reach) {
+        const float p_detect = 1.0f / (1.0f + std::exp((hit.distance - reach) / (0.12f * reach)));
+        if (rnd.uniform(0, 2) > p_detect) continue;
       }
+      const float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
+      if (range < min_range || range > max_range) continue;
+      float remission = reflectivity * (1.0f + 0.15f * rnd.normal(2)) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
+      if (const auto t = sensor.remission_transfer.find(tag.semantic); t != sensor.remission_transfer.end())
+        remission = static_cast<float>(t->second.apply(remission));
+      remission = std::round(std::clamp(remission, 0.0f, 1.0f) * 100.0f) / 100.0f;  // KITTI stores 0.01 steps
+      Eigen::Vector3f q = fire.origin + fire.direction * range;
+      if (deskew) q = reference_inverse * (poseAt(fire) * q);
+      pcl::PointXYZI p;
+      p.x = q.x();
+      p.y = q.y();
+      p.z = q.z();
+      p.intensity = static_cast<float>(remission / sensor.intensity_scale);
+      scan.cloud.push_back(p);
+      scan.labels.push_back(encodePanoptic(tag.semantic, tag.instance));
     }
   }
   scan.cloud.width = static_cast<std::uint32_t>(scan.cloud.size());

@@ -24,12 +24,18 @@ double Simulator::egoSpeed(std::uint64_t seed) const {
   return rng.uniform(params_.ego_speed_min, params_.ego_speed_max);
 }
 
+SweepTiming Simulator::timing(int frame) const {
+  SweepTiming timing;
+  timing.start = frame * params_.scan_period;
+  timing.period = params_.scan_period;
+  timing.rolling_shutter = params_.rolling_shutter || params_.deskew;
+  timing.deskew = params_.deskew;
+  return timing;
+}
+
 SimulatedScan Simulator::scan(std::uint64_t seed) const {
   const Scene scene = generateScene(params_.scene, seed, egoSpeed(seed), 0.0);
-  SweepTiming timing;
-  timing.period = params_.scan_period;
-  timing.rolling_shutter = params_.rolling_shutter;
-  return scanScene(scene, params_.sensor, timing, seed);
+  return scanScene(scene, params_.sensor, timing(0), seed);
 }
 
 Scene Simulator::sequenceScene(std::uint64_t seed, int count) const {
@@ -44,11 +50,7 @@ SimulatedScan Simulator::sequenceScan(std::uint64_t seed, int count, int index) 
   const Scene scene = sequenceScene(seed, count);
   // The same two-level structure as sequence() uses, so that the bytes are the same.
   const StaticGeometry static_geometry(scene.static_mesh);
-  SweepTiming timing;
-  timing.start = index * params_.scan_period;
-  timing.period = params_.scan_period;
-  timing.rolling_shutter = params_.rolling_shutter;
-  return scanScene(scene, params_.sensor, timing, mix64(seed) + static_cast<std::uint64_t>(index), &static_geometry);
+  return scanScene(scene, params_.sensor, timing(index), mix64(seed) + static_cast<std::uint64_t>(index), &static_geometry);
 }
 
 std::vector<SimulatedScan> Simulator::sequence(std::uint64_t seed, int count) const {
@@ -57,11 +59,7 @@ std::vector<SimulatedScan> Simulator::sequence(std::uint64_t seed, int count) co
   std::vector<SimulatedScan> scans;
   scans.reserve(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
-    SweepTiming timing;
-    timing.start = k * params_.scan_period;
-    timing.period = params_.scan_period;
-    timing.rolling_shutter = params_.rolling_shutter;
-    scans.push_back(scanScene(scene, params_.sensor, timing, mix64(seed) + static_cast<std::uint64_t>(k), &static_geometry));
+    scans.push_back(scanScene(scene, params_.sensor, timing(k), mix64(seed) + static_cast<std::uint64_t>(k), &static_geometry));
   }
   return scans;
 }

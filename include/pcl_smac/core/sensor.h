@@ -3,10 +3,38 @@
 /// LiDAR sensor parameters as a value type with presets, shared by the range projection
 /// and the simulator, and loadable from a YAML file (see data/sensors/*.yaml).
 
+#include <map>
 #include <string>
 #include <vector>
 
 namespace pcl_smac {
+
+/// One laser of a spinning LiDAR as fitted from real scans (smac_fit_sensor). Seen from the
+/// sensor frame's origin, a return at range r and azimuth yaw has the elevation
+/// elevation_deg + sin_deg sin(yaw) + cos_deg cos(yaw) + (180 / pi) origin_z / r: the laser
+/// fires from (0, 0, origin_z) at a tilted cone.
+struct LaserGeometry {
+  double elevation_deg = 0.0;  ///< Cone elevation.
+  double origin_z = 0.0;       ///< Height of the laser's origin above the frame origin, metres.
+  double sin_deg = 0.0;        ///< Tilt term in sin(yaw), degrees.
+  double cos_deg = 0.0;        ///< Tilt term in cos(yaw), degrees.
+  int firings = 0;             ///< Firings per revolution (0: the image width).
+  double drop_rate = 0.0;      ///< Share of this laser's returns lost beyond the sensor's dropout_rate.
+  /// Share of returns lost by azimuth sector (sector k covers azimuths [k, k + 1) * 2 pi / n
+  /// counted from -pi); replaces drop_rate when set. Models what a mean rate cannot: the
+  /// ego vehicle's body hiding the lowest lasers ahead and behind.
+  std::vector<double> sector_drop;
+};
+
+/// Piecewise-linear remission transfer for one class: the simulator's raw remission at the
+/// quantiles `from` maps to the real sensor's remission at the same quantiles `to`
+/// (histogram matching). Both ascending, same length >= 2.
+struct RemissionTransfer {
+  std::vector<double> from;
+  std::vector<double> to;
+  /// The transferred value of `remission` (clamped at the ends of `from`).
+  double apply(double remission) const;
+};
 
 /// Geometry of a spinning LiDAR and of its range image.
 struct SensorParams {
@@ -18,28 +46,39 @@ struct SensorParams {
   double min_range = 0.9;        ///< Returns closer than this are dropped (simulator).
   double max_range = 120.0;      ///< Returns farther than this are dropped (simulator).
   double mount_height = 1.73;    ///< Sensor height above the ground (simulator).
+  double mount_pitch_deg = 0.0;  ///< Sensor pitch about its y axis, degrees (simulator).
+  double mount_roll_deg = 0.0;   ///< Sensor roll about its x axis, degrees (simulator).
   /// Beam elevations in degrees, top to bottom; the simulator casts these. Empty means
   /// `height` beams spread evenly over the field of view.
   std::vector<double> beam_elevations_deg;
   double range_noise_std = 0.02;  ///< Gaussian range noise, metres (simulator).
   double dropout_rate = 0.02;     ///< Fraction of valid returns randomly lost (simulator).
   double intensity_scale = 1.0;   ///< Multiplies stored intensity to get remission in [0,1].
+  /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
+  std::vector<LaserGeometry> lasers;
+  /// Remission transfer by raw semantic id (simulator); classes without one keep the raw model.
+  std::map<int, RemissionTransfer> remission_transfer;
 
   /// Velodyne HDL-64E as SemanticKITTI methods project it: 64 x 2048, +3 / -25 deg;
-  /// beams follow the sensor's two-block elevation table (+2.0 .. -24.8 deg).
+  /// beams follow the spec sheet's two-block elevation table (+2.0 .. -24.8 deg). Preset
+  /// name "hdl64-spec"; the preset "hdl64" is this plus the fitted sensor file.
   static SensorParams hdl64();
+  /// The HDL-64E fitted from real KITTI scans: hdl64() with the lasers and remission transfer
+  /// of the installed data file sensors/hdl64.yaml. Throws pcl_smac::Error when it is missing.
+  static SensorParams hdl64Fitted();
   /// Velodyne HDL-32E (nuScenes): 32 x 1024, +10 / -30 deg.
   static SensorParams hdl32();
   /// Velodyne VLP-16: 16 x 1024, +15 / -15 deg.
   static SensorParams vlp16();
   /// Ouster OS1-128: 128 x 2048, +22.5 / -22.5 deg.
   static SensorParams os1_128();
-  /// A preset by name: hdl64, hdl32, vlp16, os1-128 (also os1_128, os128).
+  /// A preset by name: hdl64 (fitted), hdl64-spec, hdl32, vlp16, os1-128 (also os1_128, os128).
   /// Throws pcl_smac::Error listing the known names.
   static SensorParams preset(const std::string& name);
   /// Known preset names.
   static std::vector<std::string> presetNames();
-  /// Loads a sensor YAML file: optional `base: <preset>` then any field above by name.
+  /// Loads a sensor YAML file: optional `base: <preset>` then any field above by name
+  /// (`lasers` and `remission_transfer` as writeSensorFile writes them).
   static SensorParams load(const std::string& path);
   /// A preset name, or a path to a YAML file when `name_or_path` ends in .yaml/.yml.
   static SensorParams fromNameOrFile(const std::string& name_or_path);
@@ -52,8 +91,13 @@ struct SensorParams {
   /// image); the projection needs about 48 bytes per pixel.
   static constexpr long long kMaxImagePixels = 1LL << 24;
   /// Throws pcl_smac::Error when a field is out of range (non-positive size, more than
-  /// kMaxImagePixels pixels, empty fov).
+  /// kMaxImagePixels pixels, empty fov, fewer fitted lasers than image rows, a laser or a
+  /// remission transfer out of range).
   void validate() const;
 };
+
+/// Writes `sensor` as a YAML file that SensorParams::load reads back to the same values
+/// (through a temporary file and a rename). `header` lines are written as comments first.
+void writeSensorFile(const std::string& path, const SensorParams& sensor, const std::vector<std::string>& header = {});
 
 }  // namespace pcl_smac

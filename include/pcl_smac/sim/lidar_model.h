@@ -19,6 +19,9 @@ struct SweepTiming {
   double start = 0.0;          ///< Scene time at the first column (seconds).
   double period = 0.1;         ///< Duration of one revolution (HDL-64E: 10 Hz).
   bool rolling_shutter = false;  ///< Columns fired over the sweep (ego and things move) instead of at once.
+  /// With a rolling shutter: every point in the sensor frame at the start of the sweep
+  /// (ego motion compensated, as in SemanticKITTI) instead of the frame at its firing time.
+  bool deskew = false;
 };
 
 /// Scans `scene` from the ego pose with `sensor`. Points are in the sensor frame as KITTI

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pcl_smac/core/sensor.h"
+#include "pcl_smac/sim/lidar_model.h"
 #include "pcl_smac/sim/scene.h"
 #include "pcl_smac/sim/simulated_scan.h"
 
@@ -25,6 +26,10 @@ struct SimulatorParams {
   /// Columns fire over the sweep period while the ego and the moving things move (the raw
   /// sensor's motion distortion); off by default (every column at the same instant).
   bool rolling_shutter = false;
+  /// Ego-motion compensation as in SemanticKITTI: columns fire over the sweep and every
+  /// point is expressed in the sensor frame at the start of the sweep (implies the rolling
+  /// shutter's firing times; moving things stay distorted, as in real deskewed scans).
+  bool deskew = false;
   double scan_period = 0.1;     ///< Seconds per revolution (and between sequence frames).
   double ego_speed_min = 0.0;   ///< Ego speed range, m/s; each seed draws one speed.
   double ego_speed_max = 12.0;
@@ -53,6 +58,7 @@ class Simulator {
 
  private:
   Scene sequenceScene(std::uint64_t seed, int count) const;
+  SweepTiming timing(int frame) const;
   double egoSpeed(std::uint64_t seed) const;
   SimulatorParams params_;
 };

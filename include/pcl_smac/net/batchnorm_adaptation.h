@@ -1,0 +1,20 @@
+#pragma once
+/// \file batchnorm_adaptation.h
+/// AdaBN (Li et al., "Revisiting Batch Normalization for Practical Domain Adaptation"):
+/// the BatchNorm statistics of a trained network re-estimated on unlabelled scans of the
+/// target domain, with no training step.
+
+#include <vector>
+
+#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/net/smac_net.h"
+
+namespace pcl_smac::net {
+
+/// Replaces the running mean and variance of every BatchNorm layer of `net` by their
+/// cumulative averages over `images` (one forward pass each, no gradient), then leaves the
+/// network in eval mode with its layers' momentum as before. Throws pcl_smac::Error when
+/// `images` is empty.
+void adaptBatchNorm(SmacNet& net, const std::vector<RangeImage>& images);
+
+}  // namespace pcl_smac::net

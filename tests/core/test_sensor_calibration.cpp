@@ -1,0 +1,121 @@
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pcl_smac/core/error.h"
+#include "pcl_smac/core/laser_fit.h"
+#include "pcl_smac/core/sensor.h"
+#include "test_support.h"
+
+using namespace pcl_smac;
+
+namespace {
+
+SensorParams fittedLike() {
+  SensorParams s = SensorParams::hdl64();
+  s.name = "fitted";
+  for (int l = 0; l < 64; ++l) s.lasers.push_back({2.5 - 0.4 * l, 0.2 - 0.001 * l, 0.01 * l, -0.02, 2000 + l, 0.01 * (l % 7)});
+  s.remission_transfer[10] = {{0.0, 0.1, 0.3}, {0.0, 0.0, 0.5}};
+  s.remission_transfer[40] = {{0.05, 0.2}, {0.1, 0.4}};
+  return s;
+}
+
+}  // namespace
+
+TEST(SensorCalibration, WrittenFileLoadsBackToTheSameValues) {
+  pcl_smac_test::ScratchDir dir;
+  const SensorParams s = fittedLike();
+  writeSensorFile(dir.file("fitted.yaml"), s, {"a header line"});
+  const SensorParams r = SensorParams::load(dir.file("fitted.yaml"));
+  EXPECT_EQ(r.name, "fitted");
+  EXPECT_EQ(r.height, s.height);
+  EXPECT_DOUBLE_EQ(r.fov_down_deg, s.fov_down_deg);
+  ASSERT_EQ(r.lasers.size(), 64u);
+  for (int l = 0; l < 64; ++l) {
+    EXPECT_DOUBLE_EQ(r.lasers[l].elevation_deg, s.lasers[l].elevation_deg);
+    EXPECT_DOUBLE_EQ(r.lasers[l].origin_z, s.lasers[l].origin_z);
+    EXPECT_DOUBLE_EQ(r.lasers[l].sin_deg, s.lasers[l].sin_deg);
+    EXPECT_EQ(r.lasers[l].firings, s.lasers[l].firings);
+    EXPECT_DOUBLE_EQ(r.lasers[l].drop_rate, s.lasers[l].drop_rate);
+  }
+  ASSERT_EQ(r.remission_transfer.size(), 2u);
+  EXPECT_EQ(r.remission_transfer.at(10).to, s.remission_transfer.at(10).to);
+  EXPECT_EQ(r.beam_elevations_deg, s.beam_elevations_deg);
+}
+
+TEST(SensorCalibration, RemissionTransferInterpolatesAndClamps) {
+  const RemissionTransfer t{{0.0, 0.1, 0.3}, {0.0, 0.0, 0.5}};
+  EXPECT_DOUBLE_EQ(t.apply(-1.0), 0.0);
+  EXPECT_DOUBLE_EQ(t.apply(0.05), 0.0);   // the lower half maps to exactly 0
+  EXPECT_DOUBLE_EQ(t.apply(0.2), 0.25);
+  EXPECT_DOUBLE_EQ(t.apply(0.9), 0.5);
+}
+
+TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
+  pcl_smac_test::ScratchDir dir;
+  SensorParams few = fittedLike();
+  few.lasers.resize(40);
+  EXPECT_THROW(few.validate(), Error);
+  const std::string path = dir.file("bad.yaml");
+  const auto refused = [&](const std::string& text, const std::string& expect) {
+    std::ofstream(path) << text;
+    const std::string message = pcl_smac_test::errorOf([&] { SensorParams::load(path); });
+    EXPECT_NE(message.find(path), std::string::npos) << text;
+    EXPECT_NE(message.find(expect), std::string::npos) << message;
+  };
+  std::string lasers = "height: 4\nlasers:\n";
+  for (int l = 0; l < 3; ++l) lasers += "  - [1.0, 0.1, 0, 0, 2000, 0.1]\n";
+  refused(lasers, "fewer than its 4 image rows");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0]\n", "needs 6 numbers");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000.5, 0.1]\n", "whole number");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 1.5]\n", "drop_rate");
+  refused("height: 1\nlasers:\n  - [1.0, 5.0, 0, 0, 2000, 0.1]\n", "origin_z");
+  refused("height: 1\nlasers: 7\n", "'lasers' must be a list");
+  refused("height: 1\nlasers:\n  - [a, b, c, d, e, f]\n", "bad sensor field");
+  refused("remission_transfer:\n  10: {from: [0.1, 0.0], to: [0.0, 0.1]}\n", "ascend");
+  refused("remission_transfer:\n  10: {from: [0.1, 0.2], to: [0.0]}\n", "same length");
+  refused("remission_transfer:\n  10: {from: [0.1, 0.2]}\n", "needs 'from' and 'to'");
+  refused("remission_transfer:\n  10: {from: [0.1, 0.2], to: [0.5, 1.5]}\n", "within [0, 1]");
+}
+
+TEST(SensorCalibration, FitRecoversTheLasersOfASyntheticSweep) {
+  // Four lasers, each a full sweep from azimuth 0 in KITTI's order, seen from the frame
+  // origin: elevation a + b sin + c cos + (180 / pi) z / r at ranges that vary with azimuth.
+  const double a[4] = {2.0, 1.0, -5.0, -20.0}, z[4] = {0.2, 0.2, 0.12, 0.1};
+  const double b = 0.3, c = -0.1;
+  const int firings = 1800;
+  Cloud cloud;
+  for (int l = 0; l < 4; ++l)
+    for (int k = 0; k < firings; ++k) {
+      const double yaw = std::remainder((k + 0.5) * 2.0 * M_PI / firings, 2.0 * M_PI);
+      const double range = 8.0 + 6.0 * std::sin(3.0 * yaw) + 0.01 * l;
+      const double el = (a[l] + b * std::sin(yaw) + c * std::cos(yaw)) * M_PI / 180.0 + z[l] / range;
+      cloud.push_back(pcl::PointXYZI(static_cast<float>(range * std::cos(el) * std::cos(yaw)),
+                                     static_cast<float>(range * std::cos(el) * std::sin(yaw)),
+                                     static_cast<float>(range * std::sin(el)), 0.1f));
+    }
+  const LaserFit fit = fitLasers({cloud, Cloud()}, 4, {"good", "empty"});
+  EXPECT_EQ(fit.scans_used, 1);
+  ASSERT_EQ(fit.skipped.size(), 1u);
+  EXPECT_NE(fit.skipped[0].find("empty"), std::string::npos);
+  ASSERT_EQ(fit.lasers.size(), 4u);
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_NEAR(fit.lasers[l].elevation_deg, a[l], 0.01) << l;
+    EXPECT_NEAR(fit.lasers[l].sin_deg, b, 0.01) << l;
+    EXPECT_NEAR(fit.lasers[l].cos_deg, c, 0.01) << l;
+    // The small-angle form z / r of the offset is exact to within a few millimetres here.
+    EXPECT_NEAR(fit.lasers[l].origin_z, z[l], 0.01) << l;
+    EXPECT_EQ(fit.lasers[l].firings, firings);
+    EXPECT_LT(fit.residual_deg[l], 0.02);
+    EXPECT_GT(fit.spread_deg[l], 0.2);  // the raw elevation does vary along the sweep
+    EXPECT_DOUBLE_EQ(fit.points_per_scan[l], firings);
+  }
+  EXPECT_THROW(fitLasers({Cloud()}, 4), Error);
+}
+
+TEST(SensorCalibration, QuantilesInterpolate) {
+  EXPECT_EQ(quantiles({3.0, 1.0, 2.0}, 3), (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(quantiles({0.0, 1.0}, 5), (std::vector<double>{0.0, 0.25, 0.5, 0.75, 1.0}));
+  EXPECT_TRUE(quantiles({}, 5).empty());
+}

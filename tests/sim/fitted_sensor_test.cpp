@@ -1,0 +1,133 @@
+// Tests of the simulator with a fitted sensor: per-laser rays from their own origins and
+// firing counts, the laser order of real scans, the remission transfer, deskewing and the
+// domain randomisation.
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/laser_fit.h"
+#include "pcl_smac/core/laser_runs.h"
+#include "pcl_smac/sim/domain_randomization.h"
+#include "pcl_smac/sim/simulator.h"
+
+namespace pcl_smac::sim {
+namespace {
+
+SensorParams fittedSensor() {
+  SensorParams s = SensorParams::hdl64();
+  s.name = "test-fitted";
+  for (int l = 0; l < 64; ++l) {
+    const double el = l < 32 ? 2.4 - l * 0.34 : -8.6 - (l - 32) * 0.47;
+    s.lasers.push_back({el, l < 32 ? 0.2 : 0.12, 0.0, 0.0, 1800 + 4 * l, 0.0});
+  }
+  return s;
+}
+
+SimulatorParams paramsWith(const SensorParams& sensor) {
+  SimulatorParams p;
+  p.sensor = sensor;
+  return p;
+}
+
+}  // namespace
+
+TEST(FittedSensor, ScanIsInLaserOrderAndTheFitRecoversTheLasers) {
+  const SensorParams sensor = fittedSensor();
+  const Simulator simulator(paramsWith(sensor));
+  std::vector<Cloud> scans;
+  for (std::uint64_t seed : {3, 4}) scans.push_back(simulator.scan(seed).cloud);
+  for (const Cloud& c : scans) EXPECT_EQ(splitLaserRuns(c).size(), 64u);
+  const LaserFit fit = fitLasers(scans, 64);
+  ASSERT_EQ(fit.scans_used, 2);
+  for (int l = 0; l < 64; l += 9) {
+    EXPECT_NEAR(fit.lasers[l].elevation_deg, sensor.lasers[l].elevation_deg, 0.02) << l;
+    EXPECT_NEAR(fit.lasers[l].origin_z, sensor.lasers[l].origin_z, 0.01) << l;
+    // The azimuth jitter of the firings leaves the median step at the nominal one.
+    EXPECT_NEAR(fit.lasers[l].firings, sensor.lasers[l].firings, 2) << l;
+    // Seen from the frame origin, a laser that fires from above it spreads over elevations.
+    EXPECT_GT(fit.spread_deg[l], 0.05) << l;
+  }
+}
+
+TEST(FittedSensor, LaserDropRemovesThatLasersReturns) {
+  SensorParams sensor = fittedSensor();
+  const auto before = splitLaserRuns(Simulator(paramsWith(sensor)).scan(5).cloud);
+  sensor.lasers[40].drop_rate = 0.5;
+  const auto after = splitLaserRuns(Simulator(paramsWith(sensor)).scan(5).cloud);
+  ASSERT_EQ(before.size(), 64u);
+  ASSERT_EQ(after.size(), 64u);
+  EXPECT_EQ(after[39].size(), before[39].size());
+  EXPECT_NEAR(static_cast<double>(after[40].size()) / before[40].size(), 0.5, 0.05);
+}
+
+TEST(FittedSensor, RemissionTransferReshapesAClassOnly) {
+  SensorParams sensor = fittedSensor();
+  const SimulatedScan plain = Simulator(paramsWith(sensor)).scan(6);
+  // Cars: the lower half of the simulated remission becomes exactly 0, as on real cars.
+  sensor.remission_transfer[10] = {{0.0, 0.12, 1.0}, {0.0, 0.0, 1.0}};
+  const SimulatedScan mapped = Simulator(paramsWith(sensor)).scan(6);
+  ASSERT_EQ(plain.cloud.size(), mapped.cloud.size());
+  std::size_t cars = 0, zero_before = 0, zero_after = 0;
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i) {
+    const std::uint32_t semantic = plain.labels[i] & 0xFFFFu;
+    if (semantic != 10) {
+      EXPECT_EQ(plain.cloud[i].intensity, mapped.cloud[i].intensity);
+      continue;
+    }
+    ++cars;
+    zero_before += plain.cloud[i].intensity == 0.0f;
+    zero_after += mapped.cloud[i].intensity == 0.0f;
+  }
+  ASSERT_GT(cars, 500u);
+  EXPECT_GT(zero_after, zero_before + cars / 10);
+}
+
+TEST(FittedSensor, DeskewingMovesPointsOnlyWhenTheEgoMoves) {
+  SimulatorParams p = paramsWith(fittedSensor());
+  p.ego_speed_min = p.ego_speed_max = 10.0;
+  p.rolling_shutter = true;  // the same firing times with and without deskewing
+  const SimulatedScan raw = Simulator(p).scan(7);
+  p.deskew = true;
+  const SimulatedScan deskewed = Simulator(p).scan(7);
+  ASSERT_EQ(raw.cloud.size(), deskewed.cloud.size());  // same rays, same hits
+  double moved = 0.0;
+  for (std::size_t i = 0; i < raw.cloud.size(); ++i)
+    moved += (raw.cloud[i].getVector3fMap() - deskewed.cloud[i].getVector3fMap()).norm();
+  EXPECT_GT(moved / raw.cloud.size(), 0.1);  // up to one sweep of ego travel, 1 m
+  p.ego_speed_min = p.ego_speed_max = 0.0;
+  p.deskew = false;
+  p.rolling_shutter = true;
+  const SimulatedScan parked = Simulator(p).scan(7);
+  p.deskew = true;
+  const SimulatedScan parked_deskewed = Simulator(p).scan(7);
+  ASSERT_EQ(parked.cloud.size(), parked_deskewed.cloud.size());
+  for (std::size_t i = 0; i < parked.cloud.size(); i += 97)
+    EXPECT_LT((parked.cloud[i].getVector3fMap() - parked_deskewed.cloud[i].getVector3fMap()).norm(), 1e-3f);
+}
+
+TEST(FittedSensor, DomainRandomisationIsDeterministicAndBounded) {
+  const SimulatorParams base = paramsWith(fittedSensor());
+  const DomainRandomization dr;
+  const SimulatorParams a = randomizedParams(base, dr, 11), b = randomizedParams(base, dr, 11),
+                        c = randomizedParams(base, dr, 12);
+  EXPECT_EQ(a.sensor.mount_height, b.sensor.mount_height);
+  EXPECT_NE(a.sensor.mount_height, c.sensor.mount_height);
+  EXPECT_LE(std::abs(a.sensor.mount_height - base.sensor.mount_height), dr.mount_height);
+  EXPECT_LE(std::abs(a.sensor.mount_pitch_deg), dr.mount_pitch_deg);
+  for (std::size_t l = 0; l < a.sensor.lasers.size(); ++l)
+    EXPECT_LE(std::abs(a.sensor.lasers[l].elevation_deg - base.sensor.lasers[l].elevation_deg), dr.laser_jitter_deg);
+  const SimulatorParams none = randomizedParams(base, DomainRandomization::none(), 11);
+  EXPECT_EQ(none.sensor.mount_height, base.sensor.mount_height);
+  Cloud cloud;
+  for (float r : {0.0f, 0.2f, 0.5f, 1.0f}) cloud.push_back(pcl::PointXYZI(1, 0, 0, r));
+  Cloud same = cloud;
+  randomizeRemission(same, DomainRandomization::none(), 3, 1.0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_EQ(same[i].intensity, cloud[i].intensity);
+  randomizeRemission(cloud, dr, 3, 1.0);
+  EXPECT_EQ(cloud[0].intensity, 0.0f);  // gain and gamma keep 0 at 0
+  for (const auto& p : cloud) EXPECT_TRUE(p.intensity >= 0.0f && p.intensity <= 1.0f);
+}
+
+}  // namespace pcl_smac::sim

@@ -1,0 +1,197 @@
+// smac_fit_sensor: fits a spinning LiDAR from unlabelled real scans in laser order and
+// writes a sensor file that the simulator and the projection read (docs/simulator.md,
+// "Fitted sensor"). Per laser: the elevation cone, the origin height and tilt terms, the
+// firings per revolution (core/laser_fit.h), and the share of returns lost, calibrated
+// against simulated scans of the fitted geometry. With labelled frames, also the per-class
+// remission transfer that maps the simulator's remission distribution onto the real one.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include <boost/program_options.hpp>
+
+#include "common/parse_options.h"
+#include "common/progress_bar.h"
+#include "common/tool_main.h"
+#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/error.h"
+#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/laser_fit.h"
+#include "pcl_smac/core/laser_runs.h"
+#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/sim/random.h"
+#include "pcl_smac/sim/simulator.h"
+
+namespace po = boost::program_options;
+using namespace pcl_smac;
+
+namespace {
+
+constexpr int kQuantiles = 101;
+constexpr std::size_t kMinClassPoints = 2000;
+constexpr int kSectors = 32;  // azimuth sectors of the per-laser drop (11.25 deg each)
+
+// Remission values by raw semantic id. The transfer is per raw id, not per train class: a
+// train class pools raw ids of different remission (road holds lane markings), and the
+// simulator's mix of them differs from the real one.
+using ClassValues = std::map<int, std::vector<double>>;
+
+void addRemission(const Cloud& cloud, const std::vector<std::uint32_t>& labels, const ClassConfig& classes,
+                  double scale, std::uint64_t dither_seed, ClassValues& out) {
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::uint32_t raw = labels[i] & 0xFFFFu;
+    if (classes.toTrain(raw) <= 0) continue;
+    double r = cloud[i].intensity * scale;
+    // The simulator rounds to KITTI's 0.01 steps; undo the rounding in distribution, so
+    // that the transfer sees a continuous variable.
+    if (dither_seed) r += 0.01 * (static_cast<double>(sim::mix64(dither_seed + i) & 0xFFFFu) / 65536.0 - 0.5);
+    out[static_cast<int>(raw)].push_back(r);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tools::runTool("smac_fit_sensor", [&]() {
+    std::vector<std::string> scan_roots, labelled_roots;
+    std::string out, base_name, name;
+    int sim_scans = 20, max_scans = 0;
+    po::options_description opts("Usage: smac_fit_sensor --scans ROOT [--scans ROOT ...] [--labelled ROOT ...] --out FILE.yaml");
+    opts.add_options()("help,h", "show this help")
+        ("scans", po::value(&scan_roots)->multitoken(),
+         "unlabelled or labelled scans in laser order: a SemanticKITTI root, a velodyne/ folder's parent, or a folder of .bin")
+        ("labelled", po::value(&labelled_roots)->multitoken(),
+         "labelled frames for the per-class remission transfer (also used for the geometry)")
+        ("base", po::value(&base_name)->default_value("hdl64-spec"), "preset or YAML that gives the image size, ranges and noise")
+        ("name", po::value(&name)->default_value("hdl64"), "name written into the sensor file")
+        ("sim-scans", po::value(&sim_scans)->default_value(20), "simulated scans for the drop and remission calibration")
+        ("max-scans", po::value(&max_scans)->default_value(0), "use at most this many real scans (0: all)")
+        ("out", po::value(&out), "sensor YAML to write");
+    const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
+    if (!vm) return 0;
+    if (out.empty()) throw tools::UsageError{"need --out FILE.yaml"};
+    if (scan_roots.empty() && labelled_roots.empty()) throw tools::UsageError{"need --scans ROOT or --labelled ROOT"};
+    if (sim_scans < 1) throw tools::UsageError{"--sim-scans must be at least 1"};
+    const ClassConfig classes = ClassConfig::loadDefault();
+    SensorParams sensor = SensorParams::fromNameOrFile(base_name);
+    sensor.name = name;
+    sensor.lasers.clear();
+    sensor.remission_transfer.clear();
+
+    // Real scans: every root's files; labelled roots also give per-class remission.
+    std::vector<Cloud> clouds;
+    std::vector<std::string> ids;
+    ClassValues real_remission;
+    std::vector<std::pair<std::string, bool>> roots;
+    for (const auto& r : scan_roots) roots.push_back({r, false});
+    for (const auto& r : labelled_roots) roots.push_back({r, true});
+    for (const auto& [root, labelled] : roots) {
+      const std::vector<ScanFile> files = listScanFiles(root);
+      for (const ScanFile& f : files) {
+        if (max_scans > 0 && static_cast<int>(clouds.size()) >= max_scans) break;
+        tools::refuseOverwrite(f.scan, out);
+        Cloud cloud;
+        readCloud(f.scan, cloud);
+        if (labelled) {
+          if (f.labels.empty()) throw fileError(f.scan, "has no label file, but its root was given as --labelled");
+          const auto labels = readLabels(f.labels, static_cast<long long>(cloud.size()));
+          addRemission(cloud, labels, classes, sensor.intensity_scale, 0, real_remission);
+        }
+        clouds.push_back(std::move(cloud));
+        ids.push_back(root + ": " + f.id);
+      }
+    }
+    const LaserFit fit = fitLasers(clouds, sensor.height, ids, kSectors);
+    for (const auto& line : fit.skipped) std::fprintf(stderr, "smac_fit_sensor: skipped %s\n", line.c_str());
+    sensor.lasers = fit.lasers;
+
+    // Simulated scans of the fitted geometry, with no extra drop: the per-laser returns to
+    // calibrate the drop against.
+    sim::SimulatorParams sp;
+    sp.sensor = sensor;
+    sp.deskew = true;
+    std::vector<double> sim_points(fit.lasers.size(), 0.0);
+    std::vector<std::vector<double>> sim_sectors(fit.lasers.size(), std::vector<double>(kSectors, 0.0));
+    int sim_used = 0;
+    {
+      const sim::Simulator simulator(sp);
+      tools::ProgressBar bar("simulated scans", static_cast<std::size_t>(sim_scans), "scan");
+      for (int k = 0; k < sim_scans; ++k) {
+        const sim::SimulatedScan s = simulator.scan(static_cast<std::uint64_t>(k) + 1);
+        const auto runs = splitLaserRuns(s.cloud);
+        if (runs.size() == fit.lasers.size()) {
+          ++sim_used;
+          for (std::size_t l = 0; l < runs.size(); ++l) {
+            sim_points[l] += static_cast<double>(runs[l].size());
+            for (std::size_t i = runs[l].begin; i < runs[l].end; ++i) sim_sectors[l][sectorOf(s.cloud[i], kSectors)] += 1.0;
+          }
+        }
+        bar.advance();
+      }
+      bar.finish();
+    }
+    if (sim_used == 0) throw Error("no simulated scan split into " + std::to_string(fit.lasers.size()) + " lasers");
+    for (std::size_t l = 0; l < sensor.lasers.size(); ++l) {
+      const double simulated = sim_points[l] / sim_used;
+      sensor.lasers[l].drop_rate = simulated > 0.0 ? std::clamp(1.0 - fit.points_per_scan[l] / simulated, 0.0, 0.95) : 0.0;
+      // By sector: the real returns against the simulated ones where the same laser looks
+      // (the ego vehicle's body hides the lowest lasers in some directions only).
+      std::vector<double>& sector = sensor.lasers[l].sector_drop;
+      sector.assign(kSectors, 0.0);
+      for (int k = 0; k < kSectors; ++k) {
+        const double sim_k = sim_sectors[l][k] / sim_used;
+        sector[k] = sim_k > 0.0 ? std::clamp(1.0 - fit.sector_points[l][k] / sim_k, 0.0, 0.98) : 0.0;
+        sector[k] = std::round(sector[k] * 1000.0) / 1000.0;
+      }
+    }
+    // Then scans of the final geometry and drop, with no transfer: the raw remission per
+    // class that the transfer starts from (the drop changes which returns remain).
+    ClassValues sim_remission;
+    {
+      sp.sensor = sensor;
+      const sim::Simulator simulator(sp);
+      tools::ProgressBar bar("simulated scans (remission)", static_cast<std::size_t>(sim_scans), "scan");
+      for (int k = 0; k < sim_scans; ++k) {
+        const sim::SimulatedScan s = simulator.scan(static_cast<std::uint64_t>(k) + 1);
+        addRemission(s.cloud, s.labels, classes, sensor.intensity_scale, 0x5EEDull + static_cast<std::uint64_t>(k) * 1000003,
+                     sim_remission);
+        bar.advance();
+      }
+      bar.finish();
+    }
+    std::vector<std::string> transferred;
+    for (const auto& [raw, real_values] : real_remission) {
+      const auto sim_values = sim_remission.find(raw);
+      if (real_values.size() < kMinClassPoints || sim_values == sim_remission.end() ||
+          sim_values->second.size() < kMinClassPoints)
+        continue;
+      sensor.remission_transfer[raw] = {quantiles(sim_values->second, kQuantiles), quantiles(real_values, kQuantiles)};
+      transferred.push_back(classes.rawName(static_cast<std::uint32_t>(raw)));
+    }
+
+    std::ostringstream cmd;
+    for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
+    std::string classes_line;
+    for (const auto& c : transferred) classes_line += (classes_line.empty() ? "" : ", ") + c;
+    writeSensorFile(out, sensor,
+                    {"Sensor '" + name + "' fitted by smac_fit_sensor from " + std::to_string(fit.scans_used) +
+                         " real scans (" + std::to_string(fit.skipped.size()) + " skipped) and " +
+                         std::to_string(sim_used) + " simulated scans.",
+                     "Command: " + cmd.str(),
+                     "Remission transfer for: " + (classes_line.empty() ? std::string("none") : classes_line)});
+    std::printf("| laser | elevation deg | origin z m | sin deg | cos deg | firings | drop | spread deg | residual deg | returns real | returns sim |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (std::size_t l = 0; l < sensor.lasers.size(); ++l) {
+      const LaserGeometry& g = sensor.lasers[l];
+      std::printf("| %zu | %.3f | %.3f | %.3f | %.3f | %d | %.3f | %.3f | %.3f | %.0f | %.0f |\n", l, g.elevation_deg,
+                  g.origin_z, g.sin_deg, g.cos_deg, g.firings, g.drop_rate, fit.spread_deg[l], fit.residual_deg[l],
+                  fit.points_per_scan[l], sim_points[l] / sim_used);
+    }
+    std::printf("wrote %s (%d real scans, remission transfer for %zu classes)\n", out.c_str(), fit.scans_used,
+                transferred.size());
+    return 0;
+  });
+}
