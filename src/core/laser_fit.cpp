@@ -123,7 +123,18 @@ LaserFit fitLasers(const std::vector<Cloud>& scans, int lasers, const std::vecto
     g.sin_deg = c[1];
     g.cos_deg = c[2];
     g.origin_z = c[3] / kDeg;  // d / r degrees = (180 / pi) z / r
-    const double step = median(steps[l]);
+    // The firing step: the median of the steps near the most common one (a missing return
+    // doubles a step, and lasers that see much sky miss many).
+    double step = 0.0;
+    if (!steps[l].empty()) {
+      std::vector<double> sorted = steps[l];
+      std::sort(sorted.begin(), sorted.end());
+      const double q25 = sorted[sorted.size() / 4];
+      std::vector<double> single;
+      for (double x : sorted)
+        if (x > 0.5 * q25 && x < 1.5 * q25) single.push_back(x);
+      step = median(single);
+    }
     g.firings = step > 0.0 ? static_cast<int>(std::lround(2.0 * M_PI / step)) : 0;
     fit.lasers.push_back(g);
     fit.spread_deg.push_back(stddev(raw));

@@ -15,7 +15,8 @@ namespace {
 SensorParams fittedLike() {
   SensorParams s = SensorParams::hdl64();
   s.name = "fitted";
-  for (int l = 0; l < 64; ++l) s.lasers.push_back({2.5 - 0.4 * l, 0.2 - 0.001 * l, 0.01 * l, -0.02, 2000 + l, 0.01 * (l % 7)});
+  for (int l = 0; l < 64; ++l)
+    s.lasers.push_back({2.5 - 0.4 * l, 0.2 - 0.001 * l, 0.01 * l, -0.02, 2000 + l, 0.01 * (l % 7), {0.0, 0.25 * (l % 3), 1.0}});
   s.remission_transfer[10] = {{0.0, 0.1, 0.3}, {0.0, 0.0, 0.5}};
   s.remission_transfer[40] = {{0.05, 0.2}, {0.1, 0.4}};
   return s;
@@ -32,16 +33,20 @@ TEST(SensorCalibration, WrittenFileLoadsBackToTheSameValues) {
   EXPECT_EQ(r.height, s.height);
   EXPECT_DOUBLE_EQ(r.fov_down_deg, s.fov_down_deg);
   ASSERT_EQ(r.lasers.size(), 64u);
+  const double tol = 1e-8;  // 9 significant digits
   for (int l = 0; l < 64; ++l) {
-    EXPECT_DOUBLE_EQ(r.lasers[l].elevation_deg, s.lasers[l].elevation_deg);
-    EXPECT_DOUBLE_EQ(r.lasers[l].origin_z, s.lasers[l].origin_z);
-    EXPECT_DOUBLE_EQ(r.lasers[l].sin_deg, s.lasers[l].sin_deg);
+    EXPECT_NEAR(r.lasers[l].elevation_deg, s.lasers[l].elevation_deg, tol * 30);
+    EXPECT_NEAR(r.lasers[l].origin_z, s.lasers[l].origin_z, tol);
+    EXPECT_NEAR(r.lasers[l].sin_deg, s.lasers[l].sin_deg, tol);
     EXPECT_EQ(r.lasers[l].firings, s.lasers[l].firings);
-    EXPECT_DOUBLE_EQ(r.lasers[l].drop_rate, s.lasers[l].drop_rate);
+    EXPECT_NEAR(r.lasers[l].drop_rate, s.lasers[l].drop_rate, tol);
+    EXPECT_EQ(r.lasers[l].sector_drop, s.lasers[l].sector_drop);
   }
   ASSERT_EQ(r.remission_transfer.size(), 2u);
   EXPECT_EQ(r.remission_transfer.at(10).to, s.remission_transfer.at(10).to);
-  EXPECT_EQ(r.beam_elevations_deg, s.beam_elevations_deg);
+  ASSERT_EQ(r.beam_elevations_deg.size(), s.beam_elevations_deg.size());
+  for (std::size_t i = 0; i < s.beam_elevations_deg.size(); ++i)
+    EXPECT_NEAR(r.beam_elevations_deg[i], s.beam_elevations_deg[i], tol * 30);
 }
 
 TEST(SensorCalibration, RemissionTransferInterpolatesAndClamps) {
@@ -72,6 +77,8 @@ TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
   refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 1.5]\n", "drop_rate");
   refused("height: 1\nlasers:\n  - [1.0, 5.0, 0, 0, 2000, 0.1]\n", "origin_z");
   refused("height: 1\nlasers: 7\n", "'lasers' must be a list");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 0.1]\nlaser_sector_drop:\n  - [0.1]\n  - [0.2]\n", "one list per laser");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 0.1]\nlaser_sector_drop:\n  - [0.1, 1.5]\n", "sector drops");
   refused("height: 1\nlasers:\n  - [a, b, c, d, e, f]\n", "bad sensor field");
   refused("remission_transfer:\n  10: {from: [0.1, 0.0], to: [0.0, 0.1]}\n", "ascend");
   refused("remission_transfer:\n  10: {from: [0.1, 0.2], to: [0.0]}\n", "same length");

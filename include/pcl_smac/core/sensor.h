@@ -96,8 +96,8 @@ struct SensorParams {
   void validate() const;
 };
 
-/// Writes `sensor` as a YAML file that SensorParams::load reads back to the same values
-/// (through a temporary file and a rename). `header` lines are written as comments first.
+/// Writes `sensor` as a YAML file that SensorParams::load reads back to the same values to 9
+/// significant digits (through a temporary file and a rename). `header` lines are written as comments first.
 void writeSensorFile(const std::string& path, const SensorParams& sensor, const std::vector<std::string>& header = {});
 
 }  // namespace pcl_smac
