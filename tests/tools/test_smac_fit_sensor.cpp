@@ -1,0 +1,75 @@
+// Runs the built smac_fit_sensor: a sensor fitted from scans simulated with a known fitted
+// sensor recovers it, its file drives the simulator, and bad input names the file.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "pcl_smac/core/sensor.h"
+#include "test_support.h"
+#include "tools/tool_runner.h"
+
+namespace fs = std::filesystem;
+using namespace pcl_smac;
+using pcl_smac_test::ScratchDir;
+using pcl_smac_test::runTool;
+
+TEST(SmacFitSensor, RecoversTheSensorOfSimulatedScans) {
+  ScratchDir dir;
+  // The shipped fitted HDL-64E simulates the scans (labelled, so the transfer is fitted too;
+  // not deskewed, so the lasers are exactly the file's: deskewing moves the points of the
+  // lowest lasers by up to 0.2 deg and their azimuth steps by 1 %).
+  const auto sim = runTool("smac_simulate", {"--out", dir.file("sim"), "--sequences", "00", "--scans", "3", "--seed", "3",
+                                             "--sensor", "hdl64", "--threads", "2"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string out = dir.file("fitted.yaml");
+  const auto fit = runTool("smac_fit_sensor", {"--labelled", dir.file("sim"), "--sim-scans", "2", "--out", out});
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  EXPECT_NE(fit.output.find("wrote " + out), std::string::npos) << fit.output;
+  const SensorParams truth = SensorParams::preset("hdl64");
+  const SensorParams s = SensorParams::load(out);
+  ASSERT_EQ(s.lasers.size(), 64u);
+  // Elevation and origin height trade against each other where a laser sees one range (the
+  // lowest lasers see the ground only): compare the elevation seen at the range the laser
+  // mostly sees, the ground's for lasers that look down steeply, else 20 m.
+  const auto seen = [](const LaserGeometry& g, double range) {
+    return g.elevation_deg + 180.0 / M_PI * g.origin_z / range;
+  };
+  for (std::size_t l = 0; l < 64; l += 7) {
+    const double down = -truth.lasers[l].elevation_deg * M_PI / 180.0;
+    const double range = down > 0.1 ? truth.mount_height / std::sin(down) : 20.0;
+    EXPECT_NEAR(seen(s.lasers[l], range), seen(truth.lasers[l], range), 0.15) << l;
+    EXPECT_NEAR(s.lasers[l].firings, truth.lasers[l].firings, 3) << l;
+    EXPECT_EQ(s.lasers[l].sector_drop.size(), 32u);
+  }
+  EXPECT_FALSE(s.remission_transfer.empty());
+  // The fitted file drives the simulator.
+  const auto again = runTool("smac_simulate", {"--out", dir.file("sim2"), "--sequences", "00", "--scans", "1", "--seed",
+                                               "4", "--sensor", out, "--threads", "1"});
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+}
+
+TEST(SmacFitSensor, RefusesScansNotInLaserOrderAndBadRoots) {
+  ScratchDir dir;
+  fs::create_directories(dir.file("shuffled"));
+  {
+    // Points in no laser order: one run, not 64.
+    std::ofstream bin(dir.file("shuffled/000000.bin"), std::ios::binary);
+    for (int i = 0; i < 5000; ++i) {
+      const float p[4] = {10.0f * ((i * 7919) % 13 - 6), 3.0f * ((i * 104729) % 11 - 5), -1.0f, 0.2f};
+      bin.write(reinterpret_cast<const char*>(p), sizeof p);
+    }
+  }
+  const std::string out = dir.file("s.yaml");
+  auto r = runTool("smac_fit_sensor", {"--scans", dir.file("shuffled"), "--out", out});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("laser runs"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = runTool("smac_fit_sensor", {"--scans", dir.file("missing"), "--out", out});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(dir.file("missing")), std::string::npos) << r.output;
+  r = runTool("smac_fit_sensor", {"--scans", dir.file("shuffled")});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+}
