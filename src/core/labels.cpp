@@ -1,14 +1,14 @@
 #include "pcl_smac/core/labels.h"
 
 #include <algorithm>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/read_file.h"
+#include "yaml_fields.h"
 
 namespace pcl_smac {
 namespace {
@@ -17,22 +17,22 @@ namespace {
 const std::set<std::string> kReferenceThingNames = {
     "car", "bicycle", "motorcycle", "truck", "other-vehicle", "person", "bicyclist", "motorcyclist"};
 
-YAML::Node requireKey(const YAML::Node& root, const std::string& key, const std::string& source) {
-  YAML::Node node = root[key];
+detail::YamlMap requireKey(const detail::YamlMap& root, const std::string& key) {
+  const YAML::Node node = root[key];
   if (!node || !node.IsMap())
-    throw fileError(source, "missing or malformed key '" + key + "' (expected a mapping)");
-  return node;
+    throw fileError(root.source(), "missing or malformed key '" + key + "' (expected a mapping)");
+  return detail::YamlMap(node, key, root.source());
 }
 
 template <typename K, typename V>
-std::map<K, V> readMap(const YAML::Node& root, const std::string& key, const std::string& source) {
+std::map<K, V> readMap(const detail::YamlMap& root, const std::string& key) {
   std::map<K, V> out;
-  for (const auto& kv : requireKey(root, key, source)) {
-    try {
-      out[kv.first.as<K>()] = kv.second.as<V>();
-    } catch (const YAML::Exception& e) {
-      throw fileError(source, "bad entry in '" + key + "': " + e.what());
-    }
+  const detail::YamlMap map = requireKey(root, key);
+  for (const auto& e : map.entries()) {
+    const std::string where = key + "." + e.name;
+    const K k = detail::yamlAs<K>(e.key, where + " (the key)", root.source());
+    if (!out.emplace(k, detail::yamlAs<V>(e.value, where, root.source())).second)
+      throw fileError(root.source(), "key '" + where + "' appears twice in '" + key + "'");
   }
   return out;
 }
@@ -40,59 +40,33 @@ std::map<K, V> readMap(const YAML::Node& root, const std::string& key, const std
 }  // namespace
 
 ClassConfig ClassConfig::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw fileError(path, "cannot open class configuration");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path);
+  return parse(readWholeFile(path, "class configuration"), path);
 }
 
 ClassConfig ClassConfig::loadDefault() { return load(dataFile("semantic-kitti.yaml")); }
 
 ClassConfig ClassConfig::parse(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw fileError(source, std::string("malformed YAML: ") + e.what());
-  }
-  if (!root || !root.IsMap()) throw fileError(source, "not a YAML mapping");
+  const detail::YamlMap root(detail::loadYaml(text, source), "", source);
 
   ClassConfig c;
   c.source_ = source;
-  c.labels_ = readMap<std::uint32_t, std::string>(root, "labels", source);
-  c.learning_map_ = readMap<std::uint32_t, int>(root, "learning_map", source);
-  c.learning_map_inv_ = readMap<int, std::uint32_t>(root, "learning_map_inv", source);
-  c.learning_ignore_ = readMap<int, bool>(root, "learning_ignore", source);
-  if (root["content"]) c.content_ = readMap<std::uint32_t, double>(root, "content", source);
-  if (root["color_map"]) {
-    for (const auto& kv : requireKey(root, "color_map", source)) {
-      std::vector<int> bgr;
-      try {
-        bgr = kv.second.as<std::vector<int>>();
-      } catch (const YAML::Exception& e) {
-        throw fileError(source, std::string("bad color_map entry: ") + e.what());
-      }
+  c.labels_ = readMap<std::uint32_t, std::string>(root, "labels");
+  c.learning_map_ = readMap<std::uint32_t, int>(root, "learning_map");
+  c.learning_map_inv_ = readMap<int, std::uint32_t>(root, "learning_map_inv");
+  c.learning_ignore_ = readMap<int, bool>(root, "learning_ignore");
+  if (root.has("content")) c.content_ = readMap<std::uint32_t, double>(root, "content");
+  if (root.has("color_map")) {
+    for (const auto& [raw, bgr] : readMap<std::uint32_t, std::vector<int>>(root, "color_map")) {
       if (bgr.size() != 3) throw fileError(source, "color_map entries need 3 values (b, g, r)");
-      std::uint32_t raw = 0;
-      try {
-        raw = kv.first.as<std::uint32_t>();
-      } catch (const YAML::Exception& e) {
-        throw fileError(source, std::string("bad color_map key: ") + e.what());
-      }
       auto clamp8 = [](int v) { return static_cast<std::uint8_t>(std::clamp(v, 0, 255)); };
       c.colors_rgb_[raw] = {clamp8(bgr[2]), clamp8(bgr[1]), clamp8(bgr[0])};
     }
   }
-  if (root["split"] && root["split"].IsMap()) {
-    for (const auto& kv : root["split"]) {
-      try {
-        c.splits_[kv.first.as<std::string>()] =
-            kv.second.IsSequence() ? kv.second.as<std::vector<int>>() : std::vector<int>{};
-      } catch (const YAML::Exception& e) {
-        throw fileError(source, std::string("bad split entry: ") + e.what());
-      }
-    }
+  if (root["split"].IsMap()) {
+    const detail::YamlMap split(root["split"], "split", source);
+    for (const auto& e : split.entries())
+      c.splits_[e.name] = e.value.IsSequence() ? detail::yamlAs<std::vector<int>>(e.value, "split." + e.name, source)
+                                               : std::vector<int>{};
   }
   if (c.learning_map_.empty()) throw fileError(source, "learning_map is empty");
 
@@ -118,13 +92,8 @@ ClassConfig ClassConfig::parse(const std::string& text, const std::string& sourc
   for (const auto& [train, ignored] : c.learning_ignore_)
     if (ignored && train >= 0 && train < c.num_classes_) c.is_ignored_[train] = 1;
 
-  if (root["things"]) {
-    std::vector<int> ids;
-    try {
-      ids = root["things"].as<std::vector<int>>();
-    } catch (const YAML::Exception& e) {
-      throw fileError(source, std::string("bad 'things' list: ") + e.what());
-    }
+  if (root.has("things")) {
+    const auto ids = detail::yamlAs<std::vector<int>>(root["things"], "things", source);
     for (int t : ids) {
       if (t < 0 || t >= c.num_classes_) throw fileError(source, "'things' has an unknown train id");
       c.is_thing_[t] = 1;

@@ -7,26 +7,21 @@
 #include "pcl_smac/core/read_file.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/panoptic_pipeline.h"
+#include "yaml_fields.h"
 
 namespace pcl_smac {
 namespace {
 
 template <typename T>
 void readInto(const YAML::Node& node, const std::string& key, T& value, const std::string& source) {
-  try {
-    value = node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw fileError(source, "key '" + key + "' has a value of the wrong type");
-  }
+  value = detail::yamlAs<T>(node, key, source);
 }
 
 void readSection(const YAML::Node& node, const std::string& section, const std::string& source,
                  const std::function<bool(const std::string&, const YAML::Node&)>& handle) {
-  if (!node.IsMap()) throw fileError(source, "'" + section + "' must be a mapping");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!handle(key, kv.second)) throw fileError(source, "unknown key '" + section + "." + key + "'");
-  }
+  const detail::YamlMap map(node, section, source);
+  for (const auto& e : map.entries())
+    if (!handle(e.name, e.value)) throw fileError(source, "unknown key '" + section + "." + e.name + "'");
 }
 
 }  // namespace
@@ -40,22 +35,16 @@ std::map<std::string, int> PanopticParams::defaultSmaKernelByClass() { return {{
 
 PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::string& source,
                                      const PanopticParams& base) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw fileError(source, std::string("malformed YAML: ") + e.what());
-  }
+  const YAML::Node root = detail::loadYaml(yaml_text, source);
   PanopticParams p = base;
   if (!root || root.IsNull()) return p;
-  if (!root.IsMap()) throw fileError(source, "not a YAML mapping");
+  const detail::YamlMap keys(root, "", source);
   // One radius asked for, none per class: that radius for every class.
-  const YAML::Node& keys = root;  // const lookups: yaml-cpp's non-const operator[] may add the key
-  if (keys["bfs_radius"] && !keys["bfs_radius_by_class"]) p.bfs_radius_by_class.clear();
-  if (keys["sma_kernel"] && !keys["sma_kernel_by_class"]) p.sma_kernel_by_class.clear();  // likewise
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
+  if (keys.has("bfs_radius") && !keys.has("bfs_radius_by_class")) p.bfs_radius_by_class.clear();
+  if (keys.has("sma_kernel") && !keys.has("sma_kernel_by_class")) p.sma_kernel_by_class.clear();  // likewise
+  for (const auto& entry : keys.entries()) {
+    const std::string& key = entry.name;
+    const YAML::Node& v = entry.value;
     if (key == "backend") readInto(v, key, p.instance.backend, source);
     else if (key == "cell_size") readInto(v, key, p.instance.cell_size, source);
     else if (key == "sma_kernel") readInto(v, key, p.instance.sma_kernel, source);
@@ -93,27 +82,27 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
     else if (key == "knn_lost_points_only") readInto(v, key, p.knn_lost_points_only, source);
     else if (key == "knn")
       readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
-        if (k == "k") readInto(n, k, p.knn.k, source);
-        else if (k == "window") readInto(n, k, p.knn.window, source);
-        else if (k == "sigma") readInto(n, k, p.knn.sigma, source);
-        else if (k == "cutoff") readInto(n, k, p.knn.cutoff, source);
+        if (k == "k") readInto(n, key + "." + k, p.knn.k, source);
+        else if (k == "window") readInto(n, key + "." + k, p.knn.window, source);
+        else if (k == "sigma") readInto(n, key + "." + k, p.knn.sigma, source);
+        else if (k == "cutoff") readInto(n, key + "." + k, p.knn.cutoff, source);
         else return false;
         return true;
       });
     else if (key == "hdbscan")
       readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
-        if (k == "min_cluster_size") readInto(n, k, p.instance.hdbscan.min_cluster_size, source);
-        else if (k == "min_samples") readInto(n, k, p.instance.hdbscan.min_samples, source);
-        else if (k == "allow_single_cluster") readInto(n, k, p.instance.hdbscan.allow_single_cluster, source);
-        else if (k == "cluster_selection_epsilon") readInto(n, k, p.instance.hdbscan.cluster_selection_epsilon, source);
+        if (k == "min_cluster_size") readInto(n, key + "." + k, p.instance.hdbscan.min_cluster_size, source);
+        else if (k == "min_samples") readInto(n, key + "." + k, p.instance.hdbscan.min_samples, source);
+        else if (k == "allow_single_cluster") readInto(n, key + "." + k, p.instance.hdbscan.allow_single_cluster, source);
+        else if (k == "cluster_selection_epsilon") readInto(n, key + "." + k, p.instance.hdbscan.cluster_selection_epsilon, source);
         else return false;
         return true;
       });
     else if (key == "meanshift")
       readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
-        if (k == "bandwidth") readInto(n, k, p.instance.mean_shift.bandwidth, source);
-        else if (k == "max_iterations") readInto(n, k, p.instance.mean_shift.max_iterations, source);
-        else if (k == "min_bin_freq") readInto(n, k, p.instance.mean_shift.min_bin_freq, source);
+        if (k == "bandwidth") readInto(n, key + "." + k, p.instance.mean_shift.bandwidth, source);
+        else if (k == "max_iterations") readInto(n, key + "." + k, p.instance.mean_shift.max_iterations, source);
+        else if (k == "min_bin_freq") readInto(n, key + "." + k, p.instance.mean_shift.min_bin_freq, source);
         else return false;
         return true;
       });

@@ -6,6 +6,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/read_file.h"
+#include "yaml_fields.h"
 
 namespace pcl_smac {
 namespace {
@@ -92,21 +94,15 @@ SensorParams SensorParams::preset(const std::string& name) {
 }
 
 SensorParams SensorParams::load(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw fileError(path, "cannot open sensor file");
-  } catch (const YAML::Exception& e) {
-    throw fileError(path, std::string("malformed YAML: ") + e.what());
-  }
-  if (!root || !root.IsMap()) throw fileError(path, "sensor file is not a YAML mapping");
+  const YAML::Node doc = detail::loadYaml(readWholeFile(path, "sensor file"), path);
+  if (!doc.IsMap()) throw fileError(path, "sensor file is not a YAML mapping");
+  const detail::YamlMap root(doc, "", path);  // keys checked; lookups never throw
   SensorParams s;
   try {
     s = root["base"] ? preset(root["base"].as<std::string>()) : SensorParams();
     s.name = root["name"] ? root["name"].as<std::string>() : path;
     auto get = [&](const char* key, auto& field) {
-      if (root[key]) field = root[key].as<std::decay_t<decltype(field)>>();
+      root.read(key, field);
     };
     get("height", s.height);
     get("width", s.width);
@@ -122,6 +118,7 @@ SensorParams SensorParams::load(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw fileError(path, std::string("bad sensor field: ") + e.what());
   } catch (const Error& e) {
+    if (std::string(e.what()).rfind(path + ": ", 0) == 0) throw;  // already names the file
     throw fileError(path, e.what());
   }
   try {

@@ -1,6 +1,8 @@
 #include "pcl_smac/net/model_io.h"
 
+#include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include <boost/crc.hpp>
 
@@ -27,24 +29,42 @@ std::string joinDoubles(const double* v, std::size_t n) {
   return s.str();
 }
 
+/// `text` as one number and nothing else; unsigned types refuse a sign (which istream would
+/// wrap around), floating-point ones refuse values that are not finite.
+template <typename T>
+T parseValue(const std::string& text, const std::string& key, const std::string& source) {
+  std::istringstream s(text);
+  T v{};
+  const bool ok = !(std::is_unsigned_v<T> && text.find('-') != std::string::npos) && (s >> v) &&
+                  (s >> std::ws).eof();
+  if (!ok) throw fileError(source, "model header: bad value '" + text + "' for '" + key + "'");
+  if constexpr (std::is_floating_point_v<T>)
+    if (!std::isfinite(v)) throw fileError(source, "model header: '" + key + "' is not finite");
+  return v;
+}
+
 template <typename T>
 T parseNumber(const std::map<std::string, std::string>& kv, const std::string& key, const std::string& source) {
   const auto it = kv.find(key);
   if (it == kv.end()) throw fileError(source, "model header has no '" + key + "'");
-  std::istringstream s(it->second);
-  T v{};
-  if (!(s >> v)) throw fileError(source, "model header: bad value '" + it->second + "' for '" + key + "'");
+  return parseValue<T>(it->second, key, source);
+}
+
+std::vector<float> parseFloats(const std::map<std::string, std::string>& kv, std::size_t n, const std::string& key,
+                               const std::string& source) {
+  const auto it = kv.find(key);
+  if (it == kv.end()) throw fileError(source, "model header has no '" + key + "'");
+  std::vector<float> v;
+  std::stringstream s(it->second);
+  std::string item;
+  while (std::getline(s, item, ',')) v.push_back(parseValue<float>(item, key, source));
+  if (v.size() != n) throw fileError(source, "model header: '" + key + "' needs " + std::to_string(n) + " values");
   return v;
 }
 
-std::vector<float> parseFloats(const std::string& text, std::size_t n, const std::string& key,
-                               const std::string& source) {
-  std::vector<float> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) v.push_back(std::stof(item));
-  if (v.size() != n) throw fileError(source, "model header: '" + key + "' needs " + std::to_string(n) + " values");
-  return v;
+/// Throws when `value` is not positive (the header's scales, sizes and radii).
+void requirePositive(double value, const std::string& key, const std::string& source) {
+  if (!(value > 0)) throw fileError(source, "model header: '" + key + "' must be positive");
 }
 }  // namespace
 
@@ -114,7 +134,8 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     throw fileError(source, "model format version " + std::to_string(version) + ", this library reads " +
                                 std::to_string(kModelFormatVersion));
   std::map<std::string, std::string> kv;
-  if (!detail::readHeaderFields(in, kv)) throw fileError(source, "truncated model file (header not terminated)");
+  if (!detail::readHeaderFields(in, kv, source))
+    throw fileError(source, "truncated model file (header not terminated)");
   LoadedModel m;
   ModelInfo& info = m.info;
   NetConfig& c = info.config;
@@ -141,12 +162,18 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     info.sensor.fov_down_deg = parseNumber<double>(kv, "sensor_fov_down_deg", source);
     info.sensor.intensity_scale = parseNumber<double>(kv, "sensor_intensity_scale", source);
     info.sensor.validate();
-    const auto mean = parseFloats(kv["norm_mean"], 5, "norm_mean", source);
-    const auto stdv = parseFloats(kv["norm_std"], 5, "norm_std", source);
-    for (int i = 0; i < 5; ++i) info.normalization.mean[i] = mean[i], info.normalization.std[i] = stdv[i];
+    const auto mean = parseFloats(kv, 5, "norm_mean", source);
+    const auto stdv = parseFloats(kv, 5, "norm_std", source);
+    for (int i = 0; i < 5; ++i) {
+      requirePositive(stdv[i], "norm_std", source);
+      info.normalization.mean[i] = mean[i], info.normalization.std[i] = stdv[i];
+    }
     info.sma.cell_size = parseNumber<double>(kv, "sma_cell_size", source);
+    requirePositive(info.sma.cell_size, "sma_cell_size", source);
     info.sma.kernel = parseNumber<int>(kv, "sma_kernel", source);
+    requirePositive(info.sma.kernel, "sma_kernel", source);
     info.bfs_radius = parseNumber<double>(kv, "bfs_radius", source);
+    requirePositive(info.bfs_radius, "bfs_radius", source);
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.rfind(source, 0) == 0) throw;

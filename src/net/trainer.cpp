@@ -264,7 +264,7 @@ bool Trainer::resume() {
   std::string line;
   if (!std::getline(in, line) || line != kCheckpointMagic) throw fileError(path, "not a pcl_smac checkpoint");
   std::map<std::string, std::string> kv;
-  const bool ended = detail::readHeaderFields(in, kv);
+  const bool ended = detail::readHeaderFields(in, kv, path);
   if (!ended || !kv.count("model_bytes") || !kv.count("optim_bytes"))
     throw fileError(path, "truncated checkpoint header");
   const std::size_t mb = std::stoull(kv["model_bytes"]), ob = std::stoull(kv["optim_bytes"]);

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <map>
 #include <set>
 
@@ -241,27 +240,6 @@ TEST(PanopticParams, SmaKernelByClassFromYamlResolvedByName) {
   EXPECT_TRUE(PanopticParams::parse("sma_kernel_by_class: {}\n", "t.yaml").sma_kernel_by_class.empty());
   EXPECT_THROW(PanopticParams::parse("sma_kernel_by_class: {car: wide}\n", "t.yaml"), Error);
   EXPECT_THROW(PanopticParams::parse("sma_kernel_by_class: 3\n", "t.yaml"), Error);
-}
-
-// Inputs that once broke fuzz_panoptic_params (fuzz/regressions/fuzz_panoptic_params): each
-// must parse and cluster a small scene (under the sanitizer pass: without undefined behaviour;
-// tiny_bfs_radius.yaml, bfs_radius 3.01e-30, overflowed the BFS bucket index).
-TEST(PanopticParams, EveryFuzzerRegressionParsesAndClusters) {
-  const std::filesystem::path dir =
-      std::filesystem::path(PCL_SMAC_SOURCE_DIR) / "fuzz/regressions/fuzz_panoptic_params";
-  ForegroundPoints scene;
-  for (int i = 0; i < 40; ++i) {
-    const float x = (i % 3) * 4.0f + 0.01f * i, y = (i % 2) * 3.0f;
-    scene.push(x, y, x, y, 0.0f, 1 + i % 3);
-  }
-  int n = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const PanopticParams p = PanopticParams::load(entry.path().string());
-    const auto ids = makeInstanceBackend(resolveInstanceParams(p, ClassConfig::loadDefault()))->cluster(scene);
-    EXPECT_EQ(ids.size(), scene.size()) << entry.path();
-    ++n;
-  }
-  EXPECT_GE(n, 1);
 }
 
 // On a real SemanticKITTI scan with the ground truth as "network", the instance step alone

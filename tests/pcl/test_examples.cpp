@@ -84,6 +84,18 @@ TEST(SmacSegment, BadInputsFailClearly) {
   EXPECT_NE(r.output.find("none.smac"), std::string::npos) << r.output;
 }
 
+// The input that crashed fuzz_panoptic_params (a complex key): a clean error naming the file.
+TEST(SmacSegment, ParamsWithAComplexKeyFailNamingTheFile) {
+  ScratchDir dir;
+  const std::string crash =
+      std::string(PCL_SMAC_SOURCE_DIR) + "/fuzz/regressions/fuzz_panoptic_params/refused_complex_key.yaml";
+  const auto r = runTool(kExamples + "smac_segment",
+                         {kScan, dir.file("o.pcd"), "--labels", kLabels, "--oracle", "--params", crash});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("smac_segment: error: " + crash + ": a mapping as a key"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o.pcd")));
+}
+
 TEST(SmacInfer, WritesEveryScanAndResumes) {
   ScratchDir dir;
   // A dataset of two copies of the bundled scan.

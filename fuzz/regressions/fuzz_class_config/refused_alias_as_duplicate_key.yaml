@@ -1,0 +1,2 @@
+&l labels: {0: unlabeled}
+*l : {0: x}

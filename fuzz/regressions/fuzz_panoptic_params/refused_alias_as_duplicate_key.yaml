@@ -1,0 +1,2 @@
+&b backend: bfs
+*b : smac

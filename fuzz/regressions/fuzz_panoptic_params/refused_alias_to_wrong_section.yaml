@@ -1,0 +1,2 @@
+knn: &m {k: 3}
+hdbscan: *m

@@ -1,0 +1,2 @@
+? backend: hdbscan
+: 0.25

@@ -1,0 +1,4 @@
+backend: hdbscan
+hdbscan:
+  ? min_samples: 3
+  : 1

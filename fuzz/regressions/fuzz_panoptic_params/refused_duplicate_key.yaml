@@ -1,0 +1,2 @@
+backend: bfs
+backend: smac

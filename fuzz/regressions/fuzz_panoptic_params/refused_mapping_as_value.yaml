@@ -1,0 +1,1 @@
+backend: {hdbscan: 0.25}

@@ -1,0 +1,1 @@
+[backend, bfs]: 1

@@ -1,0 +1,3 @@
+base: hdl64
+height: 64
+height: 32

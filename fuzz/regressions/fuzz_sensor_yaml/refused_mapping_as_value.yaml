@@ -1,0 +1,2 @@
+base: hdl64
+width: {w: 2048}

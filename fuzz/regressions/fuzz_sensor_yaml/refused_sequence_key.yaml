@@ -1,0 +1,2 @@
+base: hdl64
+[height]: 64

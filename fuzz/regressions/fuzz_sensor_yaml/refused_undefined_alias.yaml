@@ -1,0 +1,2 @@
+base: hdl64
+min_range: *nowhere
