@@ -30,7 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   pcl_smac::PanopticParams params;
   try {
     params = pcl_smac::PanopticParams::parse(text, "fuzz.yaml");
-  } catch (const pcl_smac::Error&) {
+  } catch (const pcl_smac::Error& e) {
+    FUZZ_CHECK(std::string(e.what()).rfind("fuzz.yaml: ", 0) == 0);  // errors name the source
     return 0;
   }
   std::unique_ptr<pcl_smac::InstanceBackend> backend;
