@@ -19,7 +19,7 @@
 #   libraries (PCL, yaml-cpp, LibTorch) that ASan cannot; ~20x slower. The input of a
 #   report is the target's scratch file, copied to artifacts/<target>-valgrind-input.
 #   fuzz/<target>.options holds extra libFuzzer flags for a target (one per line), and
-#   fuzz/<target>.dict a dictionary.
+#   fuzz/<target>.dict a dictionary. FUZZ_NICE sets the niceness of the runs (default 19).
 # Example (CI): scripts/fuzz.sh --deterministic
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -104,7 +104,7 @@ for t in "${targets[@]}"; do
   log="$build/logs/$t.log"
   start=$(date +%s.%N)
   set +e
-  nice -n 19 "${runner[@]}" "$build/fuzz/$t" "${runs[@]}" -seed="$seed" "${dict[@]}" -rss_limit_mb=2048 -timeout=25 \
+  nice -n "${FUZZ_NICE:-19}" "${runner[@]}" "$build/fuzz/$t" "${runs[@]}" -seed="$seed" "${dict[@]}" -rss_limit_mb=2048 -timeout=25 \
     -print_final_stats=1 -artifact_prefix="$build/artifacts/$t-" "$corpus" "${seeds[@]}" >"$log" 2>&1 &
   pid=$!
   wait $pid
