@@ -35,7 +35,7 @@ double RemissionTransfer::apply(double remission) const {
   return to[hi - 1] + t * (to[hi] - to[hi - 1]);
 }
 
-void readSensorCalibration(const YAML::Node& root, SensorParams& s) {
+void readSensorCalibration(const detail::YamlMap& root, SensorParams& s) {
   if (const YAML::Node lasers = root["lasers"]) {
     if (!lasers.IsSequence()) throw Error("'lasers' must be a list of " + std::string(kLaserColumns));
     s.lasers.clear();
@@ -55,12 +55,14 @@ void readSensorCalibration(const YAML::Node& root, SensorParams& s) {
   if (const YAML::Node transfer = root["remission_transfer"]) {
     if (!transfer.IsMap()) throw Error("'remission_transfer' must map raw class ids to {from: [...], to: [...]}");
     s.remission_transfer.clear();
-    for (const auto& kv : transfer) {
-      if (!kv.first.IsScalar()) throw Error("'remission_transfer' keys must be raw class ids");
-      const int id = kv.first.as<int>();
+    const detail::YamlMap classes(transfer, "remission_transfer", root.source());  // no duplicate or complex keys
+    for (const auto& entry : classes.entries()) {
+      const int id = detail::yamlAs<int>(entry.key, classes.path(entry.name), root.source());
       const std::string what = "remission_transfer " + std::to_string(id);
-      if (!kv.second.IsMap() || !kv.second["from"] || !kv.second["to"]) throw Error(what + " needs 'from' and 'to'");
-      s.remission_transfer[id] = {numbers(kv.second["from"], what + " from"), numbers(kv.second["to"], what + " to")};
+      if (!entry.value.IsMap()) throw Error(what + " needs 'from' and 'to'");
+      const detail::YamlMap table(entry.value, classes.path(entry.name), root.source());
+      if (!table["from"] || !table["to"]) throw Error(what + " needs 'from' and 'to'");
+      s.remission_transfer[id] = {numbers(table["from"], what + " from"), numbers(table["to"], what + " to")};
     }
   }
 }

@@ -5,12 +5,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include "pcl_smac/core/sensor.h"
+#include "yaml_fields.h"
 
 namespace pcl_smac {
 
 /// Reads `lasers` and `remission_transfer` of a sensor file's root mapping into `sensor`
 /// (absent keys leave the fields as they are). Throws pcl_smac::Error on a malformed entry.
-void readSensorCalibration(const YAML::Node& root, SensorParams& sensor);
+void readSensorCalibration(const detail::YamlMap& root, SensorParams& sensor);
 
 /// Throws pcl_smac::Error when the lasers or the remission transfer are out of range.
 void validateSensorCalibration(const SensorParams& sensor);
