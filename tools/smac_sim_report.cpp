@@ -1,7 +1,9 @@
 // smac_sim_report: the simulator's realism report. Computes the same statistics (per-class
 // point fractions, points per scan, range histogram, things per scan and their point
-// counts, mean remission) for real SemanticKITTI frames and for simulated scans, and prints
-// them side by side as Markdown tables (docs/simulator.md quotes them).
+// counts, mean remission; the range image's fill per row, the lasers' elevations, remission
+// distributions per class, ray drop by range) for real scans and for simulated ones, prints
+// them side by side as Markdown tables (docs/simulator.md quotes them), checks the realism
+// thresholds (PASS / FAIL lines) and renders a real and a simulated range image.
 #include <atomic>
 #include <cstdio>
 #include <iostream>
@@ -18,6 +20,7 @@
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/dataset.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/image_output.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/sim/scan_statistics.h"
@@ -100,43 +103,132 @@ std::string report(const sim::ScanStatistics& real, const sim::ScanStatistics& s
   return o.str();
 }
 
+
+std::string optionalFmt(const char* f, const std::optional<double>& v) { return v ? fmt(f, *v) : std::string("-"); }
+
+std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::RangeImageStatistics& simu,
+                             const ClassConfig& config) {
+  std::ostringstream o;
+  const SensorParams& proj = real.projection().sensor();
+  o << "\n## Range image (" << proj.height << " x " << proj.width << ", fov " << fmt("%+.1f", proj.fov_up_deg) << " / "
+    << fmt("%+.1f", proj.fov_down_deg) << " deg)\n\nScans: real " << real.scans() << " (" << real.labelledScans()
+    << " labelled), simulated " << simu.scans() << ". Pixel fill: real " << fmt("%.3f", real.pixelFill())
+    << ", simulated " << fmt("%.3f", simu.pixelFill()) << ".\n\n";
+  o << "Fill per row (share of occupied pixels):\n\n| row | real | simulated | difference |\n|---|---|---|---|\n";
+  const auto fr = real.rowFill(), fs = simu.rowFill();
+  for (std::size_t r = 0; r < fr.size(); ++r)
+    o << "| " << r << " | " << fmt("%.3f", fr[r]) << " | " << fmt("%.3f", fs[r]) << " | " << fmt("%+.3f", fs[r] - fr[r])
+      << " |\n";
+  o << "\nPer laser (runs in laser order; scans that split into " << real.options().lasers
+    << " lasers: real " << real.laserScans() << " / " << real.scans() << ", simulated " << simu.laserScans() << " / "
+    << simu.scans() << "): elevation median and standard deviation over a sweep, degrees, mean over the scans:\n\n"
+    << "| laser | real median | real std | simulated median | simulated std |\n|---|---|---|---|---|\n";
+  const auto er = real.laserElevations(), es = simu.laserElevations();
+  auto cell = [](const std::vector<sim::LaserElevation>& e, std::size_t l, bool median) {
+    if (l >= e.size() || e[l].points == 0) return std::string("-");
+    return fmt(median ? "%+.2f" : "%.3f", median ? e[l].median_deg : e[l].std_deg);
+  };
+  for (std::size_t l = 0; l < std::max(er.size(), es.size()); ++l)
+    o << "| " << l << " | " << cell(er, l, true) << " | " << cell(er, l, false) << " | " << cell(es, l, true) << " | "
+      << cell(es, l, false) << " |\n";
+  o << "\nRemission per train class (labelled scans): total-variation distance of the histograms ("
+    << real.options().class_remission_bin << " bins) and the share of zero returns (remission < "
+    << real.options().zero_remission << "):\n\n| class | points real | points simulated | TV distance | zero share real | zero share simulated |\n|---|---|---|---|---|---|\n";
+  const auto zr = real.zeroRemissionShare(), zs = simu.zeroRemissionShare();
+  for (int t = 0; t < config.numClasses(); ++t) {
+    if (config.isIgnored(t)) continue;
+    const auto ri = real.classRemission().find(t), si = simu.classRemission().find(t);
+    const bool hr = ri != real.classRemission().end(), hs = si != simu.classRemission().end();
+    if (!hr && !hs) continue;
+    o << "| " << config.trainName(t) << " | " << (hr ? ri->second.total() : 0) << " | " << (hs ? si->second.total() : 0)
+      << " | " << (hr && hs ? optionalFmt("%.3f", sim::totalVariation(ri->second, si->second)) : std::string("-"))
+      << " | " << (hr ? fmt("%.3f", zr.at(t)) : std::string("-")) << " | " << (hs ? fmt("%.3f", zs.at(t)) : std::string("-"))
+      << " |\n";
+  }
+  o << "\nRemission over all points (" << real.options().all_remission_bin << " bins): TV distance "
+    << optionalFmt("%.3f", sim::totalVariation(real.remission(), simu.remission())) << " (real " << real.remission().total()
+    << " points, simulated " << simu.remission().total() << ").\n\n";
+  o << "Ray drop by range (range image; a run of at most " << real.options().drop_max_gap
+    << " empty pixels in a row between two valid pixels whose ranges agree within "
+    << fmt("%.0f", 100.0 * real.options().drop_range_tolerance)
+    << " % is that many dropped rays at their mean range):\n\n| range (m) | real drop | simulated drop | real returned | simulated returned |\n|---|---|---|---|---|\n";
+  const auto& dr = real.rayDrop();
+  const auto& ds = simu.rayDrop();
+  const double w = real.options().drop_bin_width;
+  for (std::size_t b = 0; b < dr.size(); ++b) {
+    const std::string name =
+        b + 1 == dr.size() ? fmt(">= %.0f", b * w) : fmt("%.0f", b * w) + "-" + fmt("%.0f", (b + 1) * w);
+    o << "| " << name << " | " << fmt("%.4f", dr[b].rate()) << " | " << fmt("%.4f", ds[b].rate()) << " | "
+      << dr[b].returned << " | " << ds[b].returned << " |\n";
+  }
+  return o.str();
+}
+
+std::string checksReport(const std::vector<sim::RealismCheck>& checks) {
+  std::ostringstream o;
+  o << "\n## Realism checks (simulated against real)\n\n```\n";
+  for (const auto& c : checks)
+    o << (c.pass ? "PASS " : "FAIL ") << c.name << ": " << optionalFmt("%.3f", c.value) << " (limit " << fmt("%.2f", c.limit)
+      << ")" << (c.value ? "" : " no points on one side") << "\n";
+  o << "```\n";
+  return o.str();
+}
+
+/// A real range image above a simulated one, coloured by depth, rows repeated so they show.
+void writeRangeImages(const std::string& path, const sim::RangeImageStatistics& real, const sim::RangeImageStatistics& simu) {
+  if (real.scans() == 0 || simu.scans() == 0) throw Error("--png needs real scans (--real) and simulated ones");
+  RgbImage gap(real.firstImage().width, 8);
+  std::fill(gap.rgb.begin(), gap.rgb.end(), std::uint8_t{255});
+  const int factor = std::max(1, 256 / std::max(1, real.firstImage().height));
+  writePng(path, stackVertically({scaleRows(colorizeRange(real.firstImage()), factor), gap,
+                                  scaleRows(colorizeRange(simu.firstImage()), factor)}));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_sim_report", [&]() {
-    std::string real_root, sensor_name, out;
+    std::vector<std::string> real_roots;
+    std::string sensor_name, projection_name, out, png;
     int scans = 100, threads = 0;
     std::uint64_t seed = 1;
     po::options_description opts("Usage: smac_sim_report [options]");
     opts.add_options()("help,h", "show this help")
-        ("real", po::value(&real_root), "SemanticKITTI root with the real frames (sequences/NN/velodyne, labels)")
+        ("real", po::value(&real_roots)->multitoken()->composing(),
+         "real scan roots, any number: SemanticKITTI (sequences/NN/velodyne, labels), flat (velodyne, labels) or a folder of .bin / .pcd (unlabelled)")
         ("scans", po::value(&scans)->default_value(100), "simulated scans to draw")
         ("seed", po::value(&seed)->default_value(1), "first seed (scans use seed, seed+1, ...)")
-        ("sensor", po::value(&sensor_name)->default_value("hdl64"), "sensor preset or YAML file")
+        ("sensor", po::value(&sensor_name)->default_value("hdl64"), "simulated sensor: preset or YAML file")
+        ("projection", po::value(&projection_name), "range image of the statistics, both sides: preset or YAML file (default: --sensor)")
         ("threads", po::value(&threads)->default_value(0), "worker threads (0: all cores)")
+        ("png", po::value(&png), "write a real (top) and a simulated (bottom) range image to this PNG")
         ("out", po::value(&out), "also write the Markdown report to this file");
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
     if (scans < 1) throw tools::UsageError{"--scans must be at least 1"};
     const ClassConfig config = ClassConfig::loadDefault();
+    const SensorParams sensor = SensorParams::fromNameOrFile(sensor_name);
+    const SensorParams projection = projection_name.empty() ? sensor : SensorParams::fromNameOrFile(projection_name);
     sim::ScanStatistics real, simu;
-    if (!real_root.empty()) {
-      const SemanticKittiDataset dataset(real_root);
-      for (int seq : dataset.sequences())
-        for (const auto& name : dataset.scanNames(seq)) {
-          if (!dataset.hasLabels(seq, name)) continue;
-          if (!out.empty()) {
-            tools::refuseOverwrite(dataset.scanPath(seq, name), out);
-            tools::refuseOverwrite(dataset.labelPath(seq, name), out);
+    sim::RangeImageStatistics real_image(projection), simu_image(projection);
+    for (const std::string& root : real_roots)
+      for (const ScanFile& file : listScanFiles(root)) {
+        for (const std::string& output : {out, png})
+          if (!output.empty()) {
+            tools::refuseOverwrite(file.scan, output);
+            if (!file.labels.empty()) tools::refuseOverwrite(file.labels, output);
           }
-          Cloud cloud;
-          readBin(dataset.scanPath(seq, name), cloud);
-          real.add(cloud, readLabels(dataset.labelPath(seq, name), static_cast<long long>(cloud.size())), config);
+        Cloud cloud;
+        readCloud(file.scan, cloud);
+        std::vector<std::uint32_t> labels;
+        if (!file.labels.empty()) {
+          labels = readLabels(file.labels, static_cast<long long>(cloud.size()));
+          real.add(cloud, labels, config);
         }
-      if (real.scans() == 0) throw fileError(real_root, "no labelled scans found");
-    }
+        real_image.add(cloud, labels, config);
+      }
     sim::SimulatorParams params;
-    params.sensor = SensorParams::fromNameOrFile(sensor_name);
+    params.sensor = sensor;
     const sim::Simulator simulator(params);
     std::vector<sim::SimulatedScan> results(static_cast<std::size_t>(scans));
     std::atomic<int> next{0};
@@ -152,9 +244,14 @@ int main(int argc, char** argv) {
       });
     for (auto& t : pool) t.join();
     bar.finish();
-    for (const auto& s : results) simu.add(s.cloud, s.labels, config);
-    const std::string text = report(real, simu, config, "real", "simulated");
+    for (const auto& s : results) {
+      simu.add(s.cloud, s.labels, config);
+      simu_image.add(s.cloud, s.labels, config);
+    }
+    std::string text = report(real, simu, config, "real", "simulated") + rangeImageReport(real_image, simu_image, config);
+    if (real_image.scans() > 0) text += checksReport(sim::checkRealism(real_image, simu_image, config));
     std::cout << text;
+    if (!png.empty()) writeRangeImages(png, real_image, simu_image);
     if (!out.empty()) writeFileAtomic(out, text.data(), text.size());
     return 0;
   });
