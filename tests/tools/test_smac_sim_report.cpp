@@ -33,8 +33,9 @@ TEST(SmacSimReport, RealScansOfThreeLayoutsNextToSimulatedOnes) {
   EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(\| car \| 45556 \| \d+ \| [01]\.\d{3} \| 0\.553 \|)"))) << r.output;
   // One check line per threshold: 3 fill checks, all-point and 6 per-class TV distances,
   // and at least one zero-share line.
-  const std::ptrdiff_t checks = std::distance(std::sregex_iterator(r.output.begin(), r.output.end(), std::regex(R"(\n(PASS|FAIL) )")),
-                                              std::sregex_iterator());
+  const std::regex check_line(R"(\n(PASS|FAIL) )");
+  const std::ptrdiff_t checks =
+      std::distance(std::sregex_iterator(r.output.begin(), r.output.end(), check_line), std::sregex_iterator());
   EXPECT_GE(checks, 11) << r.output;
   EXPECT_NE(r.output.find("remission TV distance, terrain"), std::string::npos);
   ASSERT_TRUE(fs::exists(png));
