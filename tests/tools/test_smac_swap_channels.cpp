@@ -22,7 +22,8 @@ TEST(SmacSwapChannels, ScoresTheBaselineAndEachSwap) {
   const auto r = runTool(kTool, {"--real", kitti, "--max-frames", "1", "--sim-scans", "1", "--swaps",
                                  "remission-constant,elevation-own"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string row = R"( \| [01]\.\d{3} \| [01]\.\d{3} \| [01]\.\d{3} \|( [01]\.\d{3} \|){6} 1 / 1 \|)";
+  // mIoU, PQ, PQ-things, six class IoUs, frames swapped.
+  const std::string row = R"( [01]\.\d{3} \| [01]\.\d{3} \| [01]\.\d{3} \|( [01]\.\d{3} \|){6} 1 / 1 \|)";
   EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(\| none \|)" + row))) << r.output;
   EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(\| remission-constant \|)" + row))) << r.output;
   EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(\| elevation-own \|)" + row))) << r.output;
