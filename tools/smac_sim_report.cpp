@@ -229,6 +229,7 @@ int main(int argc, char** argv) {
       }
     sim::SimulatorParams params;
     params.sensor = sensor;
+    params.deskew = !sensor.lasers.empty();  // a fitted sensor is simulated like SemanticKITTI's scans, as in training
     const sim::Simulator simulator(params);
     std::vector<sim::SimulatedScan> results(static_cast<std::size_t>(scans));
     std::atomic<int> next{0};

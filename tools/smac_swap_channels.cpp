@@ -238,6 +238,7 @@ int main(int argc, char** argv) {
     ref.scale = info.sensor.intensity_scale;
     sim::SimulatorParams sp;
     sp.sensor = SensorParams::fromNameOrFile(sensor_name);
+    sp.deskew = !sp.sensor.lasers.empty();  // as in training
     const sim::Simulator simulator(sp);
     sim::RangeImageStatistics sim_stats(info.sensor);
     {
