@@ -2,6 +2,9 @@
 // <output>/sequences/NN/predictions/<scan>.label (raw ids | instance << 16), the files
 // smac_evaluate and the reference evaluator read. Resumable: scans whose prediction
 // exists are skipped; every file is written to a temporary name and renamed.
+// --rank R --world-size N segments the share of rank R: the scans of the chosen sequences,
+// in order (sequences as given, scans by name), numbered from 0, those whose number is R
+// modulo N. The N shares together are the single-process run; each is resumable alone.
 // --batch N runs N scans through the network at once; --max-memory-mb caps the
 // estimated peak memory of a batch (default: half the physical memory): the batch is
 // made smaller to fit, and a scan that alone does not fit is refused before any work.
@@ -15,6 +18,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/group_options.h"
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
@@ -48,8 +52,11 @@ int main(int argc, char** argv) {
         ("batch", po::value(&batch)->default_value(1), "scans per network pass (made smaller to fit --max-memory-mb)")
         ("max-memory-mb", po::value(&max_memory_mb)->default_value(0),
          "estimated peak memory of a batch, MB (0 = half the physical memory)");
+    tools::GroupOptions group;
+    tools::addGroupOptions(opts, group, false);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
+    tools::resolveGroupOptions(group, false);
     if (dataset_root.empty() || output.empty()) throw tools::UsageError{"need --dataset and --output"};
     if (batch < 1) throw tools::UsageError{"--batch must be at least 1"};
     const SemanticKittiDataset dataset(dataset_root);
@@ -62,16 +69,20 @@ int main(int argc, char** argv) {
       std::string name;
     };
     std::vector<Job> todo;
-    std::size_t done_before = 0;
+    std::size_t done_before = 0, number = 0;
     for (const int seq : sequences) {
       const auto names = dataset.scanNames(seq);
       if (names.empty()) throw Error(dataset.root() + ": sequence " + sequenceName(seq) + " has no scans");
       for (const auto& name : names) {
+        if (number++ % static_cast<std::size_t>(group.world_size) != static_cast<std::size_t>(group.rank)) continue;
         if (oracle && !dataset.hasLabels(seq, name)) throw fileError(dataset.labelPath(seq, name), "missing (needed by --oracle)");
         if (std::filesystem::exists(predictionPath(output, seq, name))) ++done_before;
         else todo.push_back({seq, name});
       }
     }
+    if (group.world_size > 1)
+      std::fprintf(stderr, "smac_infer: rank %d of %d: scans number %d modulo %d of %zu\n", group.rank, group.world_size,
+                   group.rank, group.world_size, number);
     std::fprintf(stderr, "smac_infer: %zu scans to segment, %zu already done\n", todo.size(), done_before);
 
     const ClassConfig classes = ClassConfig::loadDefault();

@@ -6,7 +6,7 @@ PACKAGES=(
   build-essential cmake git pkg-config
   libpcl-dev pcl-tools libeigen3-dev libflann-dev libboost-program-options-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libgloo-dev libopenblas0-pthread
   libembree-dev libtbb-dev
   xvfb xauth
   clang libclang-rt-14-dev bc valgrind python3

@@ -36,6 +36,8 @@ if(TARGET pcl_smac_net)
   if(TARGET pcl_smac_net_tests)
     target_precompile_headers(pcl_smac_net_tests PRIVATE <torch/torch.h> <gtest/gtest.h>)
     target_compile_options(pcl_smac_net_tests PRIVATE -O0)
+    # The data-parallel training test runs smac_train processes.
+    target_compile_definitions(pcl_smac_net_tests PRIVATE PCL_SMAC_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
   endif()
 endif()
 if(TARGET pcl_smac_facade)

@@ -1,7 +1,7 @@
 # Command-line tools. Each tool is one .cpp; tools/common holds what they share
 # (entry point with error handling, option parsing with --help, progress bar).
 add_library(pcl_smac_tool_common STATIC common/progress_bar.cpp common/tool_main.cpp
-            common/scan_limit_options.cpp common/parse_options.cpp)
+            common/scan_limit_options.cpp common/parse_options.cpp common/group_options.cpp)
 target_include_directories(pcl_smac_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_smac_tool_common PUBLIC pcl_smac_core Boost::program_options)
 pcl_smac_set_warnings(pcl_smac_tool_common)

@@ -2,6 +2,8 @@
 // in memory, or on the train split of a SemanticKITTI directory, with periodic validation
 // on held-out scans, a CSV log, atomic checkpoints (--resume continues exactly) and a PNG
 // of the curves at the end.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +14,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/group_options.h"
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
@@ -21,6 +24,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/distributed.h"
 #include "pcl_smac/net/trainer.h"
 #include "pcl_smac/net/training_plot.h"
 #ifdef PCL_SMAC_HAVE_SIM
@@ -74,6 +78,23 @@ std::string formatScores(const PanopticResults& s) {
   return buf;
 }
 
+// Joins the data-parallel group; a lost rank ends this process at once with the message.
+std::shared_ptr<net::ProcessGroup> joinGroup(const tools::GroupOptions& g) {
+  net::DistributedOptions d;
+  d.rank = g.rank;
+  d.world_size = g.world_size;
+  d.url = g.url;
+  d.bind_address = g.bind;
+  d.timeout = std::chrono::milliseconds(static_cast<long long>(g.timeout_s * 1000));
+  d.on_lost = [](int, const std::string& message) {
+    std::fprintf(stderr, "\nsmac_train: error: %s\n", message.c_str());
+    std::fflush(stderr);
+    ::_exit(1);
+  };
+  std::fprintf(stderr, "rank %d of %d: joining %s\n", g.rank, g.world_size, g.url.c_str());
+  return std::make_shared<net::ProcessGroup>(d);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,7 +109,7 @@ int main(int argc, char** argv) {
         ("kitti", po::value(&kitti), "train on the YAML's train split of this SemanticKITTI root (default: simulator)")
         ("resume", po::bool_switch(&resume), "continue from DIR/checkpoint.ckpt (exactly)")
         ("steps", po::value(&o.steps)->default_value(4000), "optimisation steps")
-        ("batch", po::value(&o.batch)->default_value(2), "crops per step")
+        ("batch", po::value(&o.batch)->default_value(2), "crops per step (per process with --world-size)")
         ("crop", po::value(&o.crop_width)->default_value(512), "crop width in columns (0 = full image)")
         ("class-crops", po::value(&o.class_crop_share)->default_value(0.5),
          "share of crops centred on a pixel of a class drawn uniformly from those present (0-1)")
@@ -113,9 +134,13 @@ int main(int argc, char** argv) {
         ("val-scans", po::value(&val_scans)->default_value(20), "held-out scans for validation")
         ("log-every", po::value(&o.log_every)->default_value(10), "steps per CSV row")
         ("real", po::value(&real_dir), "SemanticKITTI root of real frames scored at the end (e.g. ../shared/data/semantickitti)");
+    tools::GroupOptions group;
+    tools::addGroupOptions(opts, group, true);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
     if (out.empty()) throw tools::UsageError{"need --out DIR"};
+    tools::resolveGroupOptions(group, true);
+    if (group.rank > 0) val_scans = 0;  // rank 0 validates
     for (const std::string* input : {&kitti, &real_dir})
       if (!input->empty() && samePath(out, *input))
         throw fileError(out, "the run directory must not be the dataset " + *input + " (it would write into it)");
@@ -177,18 +202,24 @@ int main(int argc, char** argv) {
     }
 
     net::Trainer trainer(o, classes, source, std::move(validation));
-    if (resume) {
+    std::shared_ptr<net::ProcessGroup> process_group;
+    if (group.world_size > 1) process_group = joinGroup(group);
+    trainer.setProcessGroup(process_group);
+    if (!trainer.writes()) {
+      // Rank 0 reads the checkpoint; synchronizeGroup below hands its state to this rank.
+    } else if (resume) {
       if (!trainer.resume()) throw fileError(out + "/checkpoint.ckpt", "no checkpoint to resume from");
       std::fprintf(stderr, "resumed at step %d\n", trainer.step());
     } else if (trainer.resume()) {
       throw fileError(out, "already holds a checkpoint; pass --resume or choose another --out");
     }
+    trainer.synchronizeGroup();
     // On record once this invocation has written something (its first checkpoint, or the end
     // of a run that had nothing left to do), so a run that fails on its data leaves nothing.
     const int start_step = trainer.step();
     bool recorded = false;
     const auto record = [&] {
-      if (!recorded) appendInvocation(out + "/invocations.txt", start_step, o.notes["command"]);
+      if (!recorded && trainer.writes()) appendInvocation(out + "/invocations.txt", start_step, o.notes["command"]);
       recorded = true;
     };
     std::fprintf(stderr, "network: %s, %lld parameters; %d steps of %d x %d x %d crops\n", o.net.describe().c_str(),
@@ -212,6 +243,12 @@ int main(int argc, char** argv) {
     trainer.run(cb);
     record();
     bar.finish();
+    if (process_group) process_group->finish();
+    if (!trainer.writes()) {
+      std::printf("rank %d of %d: trained to step %d; rank 0 wrote the run\n", group.rank, group.world_size,
+                  trainer.step());
+      return 0;
+    }
     net::writeTrainingPlot(out + "/curves.png", trainer.csvRows());
     std::printf("wrote %s/final.smac%s%s, %s/log.csv, %s/curves.png\n", out.c_str(),
                 std::filesystem::exists(out + "/final_ema.smac") ? (", " + out + "/final_ema.smac").c_str() : "",

@@ -4,6 +4,7 @@
 
 #include "pcl_smac/core/error.h"
 #include "clsa_kernels.h"
+#include "batch_norm_hook.h"
 
 namespace pcl_smac::net {
 namespace {
@@ -54,7 +55,7 @@ ConvBnActImpl::ConvBnActImpl(int in, int out, int kernel, int stride, int dilati
 }
 
 torch::Tensor ConvBnActImpl::forward(const torch::Tensor& x) {
-  auto y = bn_(conv_(x.contiguous(kChannelsLast)));
+  auto y = detail::batchNorm(*bn_, conv_(x.contiguous(kChannelsLast)));
   return relu_ ? torch::relu(y) : y;
 }
 

@@ -12,6 +12,7 @@
 #include "pcl_smac/core/read_file.h"
 #include "header_fields.h"
 #include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/distributed.h"
 #include "pcl_smac/net/training_step.h"
 
 namespace pcl_smac::net {
@@ -106,9 +107,10 @@ LabeledScan Trainer::scanAt(std::uint64_t index) {
 
 Batch Trainer::makeBatch(int step) {
   std::vector<TrainingExample> examples;
-  for (int b = 0; b < opt_.batch; ++b) {
+  const auto [first, items] = batchItems();  // this rank's items of the step's batch of `items`
+  for (int b = first; b < first + opt_.batch; ++b) {
     const std::uint64_t index =
-        (static_cast<std::uint64_t>(step) * opt_.batch + b) / static_cast<std::uint64_t>(opt_.scan_reuse);
+        (static_cast<std::uint64_t>(step) * items + b) / static_cast<std::uint64_t>(opt_.scan_reuse);
     auto rng = stepRng(opt_.seed, step, b);
     const LabeledScan scan = augment(scanAt(index), opt_.augment, rng);
     const RangeImage image = projection_.project(scan.cloud);
@@ -123,14 +125,16 @@ Batch Trainer::makeBatch(int step) {
 
 namespace {
 LossRow stepWithBatch(SmacNet& net, torch::optim::SGD& opt, const Batch& batch, const torch::Tensor& cw,
-                      const TrainOptions& o, int step) {
+                      const TrainOptions& o, int step, ProcessGroup* group) {
   const double lr = learningRate(o, step);
   for (auto& group : opt.param_groups())
     static_cast<torch::optim::SGDOptions&>(group.options()).lr(lr);
   net->train();
-  LossTerms t = computeLosses(net, batch, cw, o.loss, o.sma);
+  LossTerms t = group ? distributedLosses(*group, net, batch, cw, o.loss, o.sma)
+                      : computeLosses(net, batch, cw, o.loss, o.sma);
   opt.zero_grad();
   t.total.backward();
+  if (group) allReduceGradients(*group, net);
   torch::nn::utils::clip_grad_norm_(net->parameters(), 10.0);
   opt.step();
   LossRow r;
@@ -149,7 +153,7 @@ LossRow stepWithBatch(SmacNet& net, torch::optim::SGD& opt, const Batch& batch, 
 
 LossRow Trainer::trainStep(int step) {
   const Batch batch = makeBatch(step);
-  LossRow r = stepWithBatch(net_, *optimizer_, batch, class_weights_, opt_, step);
+  LossRow r = stepWithBatch(net_, *optimizer_, batch, class_weights_, opt_, step, group_.get());
   step_ = step + 1;
   updateAverage();
   return r;
@@ -365,7 +369,7 @@ void Trainer::run(const TrainCallbacks& cb, int stop_at) {
     const Batch batch = next.get();
     if (step_ + 1 < end)
       next = std::async(std::launch::async, [this, s = step_ + 1] { return makeBatch(s); });
-    const LossRow r = stepWithBatch(net_, *optimizer_, batch, class_weights_, opt_, step_);
+    const LossRow r = stepWithBatch(net_, *optimizer_, batch, class_weights_, opt_, step_, group_.get());
     ++step_;
     updateAverage();
     tick();
@@ -393,7 +397,7 @@ void Trainer::run(const TrainCallbacks& cb, int stop_at) {
       val = fmt(s.pq) + "," + fmt(s.pq_things) + "," + fmt(s.pq_stuff) + "," + fmt(s.miou);
       if (cb.on_validation) cb.on_validation(step_, s, best);
     }
-    if (step_ % opt_.log_every == 0 || do_val || last) {
+    if (writes() && (step_ % opt_.log_every == 0 || do_val || last)) {
       const double n = std::max(1, acc_n);
       std::ostringstream row;
       row << step_ << "," << fmt(acc.lr) << "," << fmt(acc.total / n) << "," << fmt(acc.wce / n) << ","
@@ -405,13 +409,13 @@ void Trainer::run(const TrainCallbacks& cb, int stop_at) {
       acc_n = 0;
       writeCsv();
     }
-    if (step_ % opt_.checkpoint_every == 0 || last || step_ == end) {
+    if (writes() && (step_ % opt_.checkpoint_every == 0 || last || step_ == end)) {
       if (next.valid()) next.wait();
       saveCheckpoint();
       if (cb.on_checkpoint) cb.on_checkpoint(step_, opt_.out_dir + "/checkpoint.ckpt");
     }
   }
-  if (step_ == opt_.steps) {
+  if (step_ == opt_.steps && writes()) {
     saveModel(opt_.out_dir + "/final.smac", net_, modelInfo());
     if (ema_) saveModel(opt_.out_dir + "/final_ema.smac", ema_, averageInfo());
   }

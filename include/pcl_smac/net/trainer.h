@@ -80,6 +80,8 @@ struct TrainCallbacks {
 /// Learning rate at `step` (0-based) of the schedule.
 double learningRate(const TrainOptions& options, int step);
 
+class ProcessGroup;
+
 class Trainer {
  public:
   /// `validation` scans are scored with the evaluator (may be empty).
@@ -107,9 +109,22 @@ class Trainer {
   const std::vector<std::string>& csvRows() const { return csv_; }
   /// Parameters of the core pipeline used for validation (cell, K, BFS radius).
   PanopticParams pipelineParams() const;
+  /// Trains as one rank of `group` (before run): options.batch is this rank's share of a
+  /// step's batch of batch x group size items, rank r taking items r*batch .. r*batch+batch-1
+  /// of the single-process run with that batch; the gradients are those of the whole batch
+  /// (distributedLosses). Only rank 0 validates and writes files (no weight average on the
+  /// others).
+  void setProcessGroup(std::shared_ptr<ProcessGroup> group);
+  /// Gives every rank rank 0's step, weights, BatchNorm statistics and momentum (after
+  /// rank 0's resume(); every rank calls it). No-op without a group.
+  void synchronizeGroup();
+  /// True when this process writes the run's files (no group, or rank 0).
+  bool writes() const;
 
  private:
   LabeledScan scanAt(std::uint64_t index);
+  /// This rank's first item of a step's batch, and the items of the whole batch.
+  std::pair<int, int> batchItems() const;
   void writeCsv() const;
   void updateAverage();
   ModelInfo averageInfo() const;  ///< modelInfo() with the EMA's decay and start in the notes
@@ -129,6 +144,7 @@ class Trainer {
   int acc_n_ = 0;  ///< steps in the current logging interval
   std::vector<std::string> csv_;
   std::map<std::uint64_t, std::shared_ptr<LabeledScan>> cache_;
+  std::shared_ptr<ProcessGroup> group_;  ///< data-parallel group (null: one process)
 };
 
 /// CSV header of log.csv.
