@@ -7,7 +7,7 @@
 # Each configuration runs RUNS times (default 3); a run's figure is the wall time per step
 # from log.csv between step 10 and the last (start-up excluded) and the CPU time (user +
 # sys, all processes of the run) per step. Prints every run and the medians.
-# Usage: scripts/bench_distributed_training.sh [build-dir]
+# Usage: [RUNS=3] [STEPS=30] [CONFIGS="A B C"] scripts/bench_distributed_training.sh [build-dir]
 set -euo pipefail
 BUILD=${1:-build}
 TRAIN="$BUILD/tools/smac_train"
@@ -50,4 +50,4 @@ run_config() {
   echo "$name median: $(median < "$WORK/$name.wall") s per step wall, $(median < "$WORK/$name.cpu") s CPU per run of $STEPS steps"
 }
 
-for c in A B C; do run_config $c; done
+for c in ${CONFIGS:-A B C}; do run_config "$c"; done

@@ -25,7 +25,7 @@ const std::string kTrain = std::string(PCL_SMAC_TOOLS_DIR) + "/smac_train";
 std::vector<std::string> tinyRun(const std::string& out, int batch) {
   return {kTrain, "--out", out, "--steps", "20", "--batch", std::to_string(batch), "--crop", "64", "--scan-reuse", "1",
           "--sensor", "vlp16", "--width", "4", "--threads", "1", "--seed", "5", "--warmup", "2",
-          "--checkpoint-every", "20", "--val-scans", "0", "--log-every", "5"};
+          "--checkpoint-every", "20", "--val-scans", "0", "--log-every", "5", "--lr", "0.001"};
 }
 
 std::vector<std::string> asRank(std::vector<std::string> args, int rank, int port) {
@@ -46,9 +46,17 @@ int runAlone(const std::vector<std::string>& args, const std::string& log) {
   return pid > 0 ? waitFor(pid, std::chrono::minutes(5)) : -3;
 }
 
-/// Largest |a - b| over the largest |b| of each parameter and buffer (floating point).
-double worstRelativeDifference(pcl_smac::net::SmacNet& a, pcl_smac::net::SmacNet& b, std::string& worst_name) {
-  double worst = 0;
+/// Largest |a - b| over the largest |b| of each parameter and buffer (floating point);
+/// `overall`: |a - b| over |b| of all parameters together (Euclidean norms).
+double worstRelativeDifference(pcl_smac::net::SmacNet& a, pcl_smac::net::SmacNet& b, std::string& worst_name,
+                               double& overall) {
+  double worst = 0, diff2 = 0, norm2 = 0;
+  for (const auto& item : a->named_parameters()) {
+    const torch::Tensor& v = b->named_parameters()[item.key()];
+    diff2 += (item.value() - v).to(torch::kDouble).square().sum().item<double>();
+    norm2 += v.to(torch::kDouble).square().sum().item<double>();
+  }
+  overall = std::sqrt(diff2 / std::max(norm2, 1e-300));
   const auto compare = [&](const torch::OrderedDict<std::string, torch::Tensor>& x,
                            const torch::OrderedDict<std::string, torch::Tensor>& y) {
     for (const auto& item : x) {
@@ -108,13 +116,20 @@ TEST(DistributedTraining, TwoRanksOfBatchBGiveTheWeightsOfOneProcessWithBatch2B)
   auto group = pcl_smac::net::readModel(dir.file("group/final.smac"));
   auto half = pcl_smac::net::readModel(dir.file("half/final.smac"));
   std::string name;
-  const double d = worstRelativeDifference(group.net, single.net, name);
-  std::printf("2 ranks x batch 1 against 1 process x batch 2: largest relative difference %.3g (%s)\n", d, name.c_str());
-  EXPECT_LE(d, 1e-5) << name;
+  double overall = 0, far_overall = 0;
+  const double d = worstRelativeDifference(group.net, single.net, name, overall);
+  std::printf("2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor %.3g (%s), "
+              "of all parameters %.3g\n", d, name.c_str(), overall);
+  // Float32 rounding (the two runs sum in other orders) grows over the steps, most on the
+  // BatchNorm biases, which start at 0 (docs/distributed.md).
+  EXPECT_LE(d, 1e-3) << name;
+  EXPECT_LE(overall, 1e-4);
   // The comparison can tell batches apart: one process with batch 1 is far from both.
-  const double far = worstRelativeDifference(half.net, single.net, name);
-  std::printf("1 process x batch 1 against 1 process x batch 2: %.3g (%s)\n", far, name.c_str());
-  EXPECT_GT(far, 1e-3);
+  const double far = worstRelativeDifference(half.net, single.net, name, far_overall);
+  std::printf("1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far, name.c_str(),
+              far_overall);
+  EXPECT_GT(far, 1e-2);
+  EXPECT_GT(far_overall, 10 * overall);
   // Only rank 0 wrote the run.
   EXPECT_TRUE(fs::exists(dir.file("group/checkpoint.ckpt")));
   EXPECT_TRUE(fs::exists(dir.file("group/log.csv")));
