@@ -4,6 +4,7 @@
 #   A: 1 process x 1 thread, batch 2          (core 1)
 #   B: 2 processes x 1 thread, batch 1 each   (rank 0 on core 0, rank 1 on core 1)
 #   C: 1 process x 2 threads, batch 2         (cores 0 and 1)
+# PIN=0,1 puts every process on those cores instead (the kernel balances them).
 # Each configuration runs RUNS times (default 3); a run's figure is the wall time per step
 # from log.csv between step 10 and the last (start-up excluded) and the CPU time (user +
 # sys, all processes of the run) per step. Prints every run and the medians.
@@ -32,13 +33,13 @@ run_config() {
   for i in $(seq "$RUNS"); do
     rm -rf "$WORK/run" "$WORK"/time.*
     case $name in
-      A) /usr/bin/time -f "%U %S" -o "$WORK/time.0" taskset -c 1 "$TRAIN" --out "$WORK/run" --batch 2 --threads 1 "${common[@]}" > /dev/null 2>&1 ;;
+      A) /usr/bin/time -f "%U %S" -o "$WORK/time.0" taskset -c "${PIN:-1}" "$TRAIN" --out "$WORK/run" --batch 2 --threads 1 "${common[@]}" > /dev/null 2>&1 ;;
       B) for r in 0 1; do
-           /usr/bin/time -f "%U %S" -o "$WORK/time.$r" taskset -c $r "$TRAIN" --out "$WORK/run" --batch 1 --threads 1 "${common[@]}" \
+           /usr/bin/time -f "%U %S" -o "$WORK/time.$r" taskset -c "${PIN:-$r}" "$TRAIN" --out "$WORK/run" --batch 1 --threads 1 "${common[@]}" \
              --rank $r --world-size 2 --dist-url "tcp://127.0.0.1:$PORT" > /dev/null 2>&1 &
          done
          wait ;;
-      C) /usr/bin/time -f "%U %S" -o "$WORK/time.0" taskset -c 0,1 "$TRAIN" --out "$WORK/run" --batch 2 --threads 2 "${common[@]}" > /dev/null 2>&1 ;;
+      C) /usr/bin/time -f "%U %S" -o "$WORK/time.0" taskset -c "${PIN:-0,1}" "$TRAIN" --out "$WORK/run" --batch 2 --threads 2 "${common[@]}" > /dev/null 2>&1 ;;
     esac
     local wall cpu
     wall=$(wall_per_step "$WORK/run")
