@@ -123,7 +123,7 @@ TEST(DistributedTraining, TwoRanksOfBatchBGiveTheWeightsOfOneProcessWithBatch2B)
   // Float32 rounding (the two runs sum in other orders) grows over the steps, most on the
   // BatchNorm biases, which start at 0 (docs/distributed.md).
   EXPECT_LE(d, 1e-3) << name;
-  EXPECT_LE(overall, 1e-4);
+  EXPECT_LE(overall, 1e-5);
   // The comparison can tell batches apart: one process with batch 1 is far from both.
   const double far = worstRelativeDifference(half.net, single.net, name, far_overall);
   std::printf("1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far, name.c_str(),
