@@ -33,6 +33,9 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Torch REQUIRED)
 find_package(Threads REQUIRED)
+# PLplot draws the charts and the renders' text (cairo memory device, SVG device).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 if(PCL_SMAC_BUILD_FUZZERS)
   if(PCL_SMAC_FUZZ_WITH_SANITIZERS)

@@ -8,6 +8,7 @@ PACKAGES=(
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread
   libembree-dev libtbb-dev
+  libplplot-dev plplot-driver-cairo fonts-dejavu-core
   xvfb xauth
   clang libclang-rt-14-dev bc valgrind python3
 )

@@ -19,7 +19,7 @@ pcl_smac_library(pcl_smac_core core
   SOURCES ${PCL_SMAC_CORE_SOURCES}
   PUBLIC_LIBS pcl_common pcl_io pcl_kdtree pcl_search pcl_filters pcl_segmentation Eigen3::Eigen
               Threads::Threads
-  PRIVATE_LIBS yaml-cpp TBB::tbb)
+  PRIVATE_LIBS yaml-cpp TBB::tbb PkgConfig::PLPLOT)
 target_compile_definitions(pcl_smac_core PRIVATE
   PCL_SMAC_SOURCE_DATA_DIR="${PCL_SMAC_SOURCE_DATA_DIR}"
   PCL_SMAC_INSTALL_DATA_DIR="${PCL_SMAC_INSTALL_DATA_DIR}")
