@@ -40,39 +40,62 @@ void toColoredCloud(const Cloud& cloud, const std::vector<std::uint32_t>& labels
   out.is_dense = cloud.is_dense;
 }
 
-RgbImage renderBev(const Cloud& cloud, const std::vector<std::uint32_t>& labels, const ClassConfig& classes,
-                   float extent, int size) {
-  if (labels.size() != cloud.size()) throw Error("renderBev: one label per point expected");
+RgbImage renderBevColours(const Cloud& cloud, const std::vector<Rgb>& colours, float extent, int size,
+                          const std::vector<bool>& on_top) {
+  if (colours.size() != cloud.size()) throw Error("renderBev: one colour per point expected");
+  if (!on_top.empty() && on_top.size() != cloud.size()) throw Error("renderBev: one on-top flag per point expected");
   if (!(extent > 0) || size < 2) throw Error("renderBev: bad extent or size");
   RgbImage img(size, size);
   std::fill(img.rgb.begin(), img.rgb.end(), std::uint8_t{24});
   std::vector<std::size_t> order(cloud.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cloud[a].z < cloud[b].z; });
-  const float scale = static_cast<float>(size) / (2.0f * extent);
+  const auto top = [&](std::size_t i) { return !on_top.empty() && on_top[i]; };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return top(a) != top(b) ? top(b) : cloud[a].z < cloud[b].z;
+  });
   for (const std::size_t i : order) {
     const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    const int col = static_cast<int>(std::floor((extent - p.y) * scale));  // y (left) to the left
-    const int row = static_cast<int>(std::floor((extent - p.x) * scale));  // x (forward) up
-    if (col < 0 || col >= size || row < 0 || row >= size) continue;
-    const Rgb c = panopticColor(labels[i], classes);
-    for (int dr = 0; dr < 2 && row + dr < size; ++dr)  // 2 x 2 dots stay visible when scaled down
-      for (int dc = 0; dc < 2 && col + dc < size; ++dc) img.set(col + dc, row + dr, c);
+    const BevPixel px = bevPixel(p.x, p.y, extent, size);
+    if (px.col < 0 || px.col >= size || px.row < 0 || px.row >= size) continue;
+    for (int dr = 0; dr < 2 && px.row + dr < size; ++dr)  // 2 x 2 dots stay visible when scaled down
+      for (int dc = 0; dc < 2 && px.col + dc < size; ++dc) img.set(px.col + dc, px.row + dr, colours[i]);
   }
   return img;
 }
 
-RgbImage renderRangeView(const RangeImage& image, const std::vector<std::uint32_t>& labels,
-                         const ClassConfig& classes, int row_scale) {
-  if (labels.size() != image.point_pixel.size()) throw Error("renderRangeView: one label per point expected");
+std::vector<Rgb> panopticColours(const std::vector<std::uint32_t>& labels, const ClassConfig& classes) {
+  std::vector<Rgb> colours(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) colours[i] = panopticColor(labels[i], classes);
+  return colours;
+}
+
+std::vector<Rgb> classColours(const std::vector<std::uint32_t>& labels, const ClassConfig& classes) {
+  std::vector<Rgb> colours(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) colours[i] = classes.rawColor(semanticOf(labels[i]));
+  return colours;
+}
+
+RgbImage renderBev(const Cloud& cloud, const std::vector<std::uint32_t>& labels, const ClassConfig& classes,
+                   float extent, int size) {
+  if (labels.size() != cloud.size()) throw Error("renderBev: one label per point expected");
+  return renderBevColours(cloud, panopticColours(labels, classes), extent, size);
+}
+
+RgbImage renderRangeColours(const RangeImage& image, const std::vector<Rgb>& colours, int row_scale) {
+  if (colours.size() != image.point_pixel.size()) throw Error("renderRangeView: one label per point expected");
   RgbImage img(image.width, image.height);
   for (int r = 0; r < image.height; ++r)
     for (int c = 0; c < image.width; ++c) {
       const std::int32_t i = image.pixel_point[image.index(r, c)];
-      if (i >= 0) img.set(c, r, panopticColor(labels[i], classes));
+      if (i >= 0) img.set(c, r, colours[i]);
     }
   return scaleRows(img, row_scale);
+}
+
+RgbImage renderRangeView(const RangeImage& image, const std::vector<std::uint32_t>& labels,
+                         const ClassConfig& classes, int row_scale) {
+  return renderRangeColours(image, panopticColours(labels, classes), row_scale);
 }
 
 RgbImage sideBySide(const RgbImage& left, const RgbImage& right) {
