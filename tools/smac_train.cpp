@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     bool resume = false;
     po::options_description opts("Usage: smac_train --out DIR [--kitti ROOT] [options]");
     opts.add_options()("help,h", "show this help")
-        ("out", po::value(&out), "run directory (checkpoint.ckpt, log.csv, best.smac, final.smac, curves.png)")
+        ("out", po::value(&out), "run directory (checkpoint.ckpt, log.csv, best.smac, final.smac, curves.png, curves.svg)")
         ("kitti", po::value(&kitti), "train on the YAML's train split of this SemanticKITTI root (default: simulator)")
         ("resume", po::bool_switch(&resume), "continue from DIR/checkpoint.ckpt (exactly)")
         ("steps", po::value(&o.steps)->default_value(4000), "optimisation steps")
@@ -212,8 +212,11 @@ int main(int argc, char** argv) {
     trainer.run(cb);
     record();
     bar.finish();
-    net::writeTrainingPlot(out + "/curves.png", trainer.csvRows());
-    std::printf("wrote %s/final.smac%s%s, %s/log.csv, %s/curves.png\n", out.c_str(),
+    std::string run = out;
+    while (run.size() > 1 && run.back() == '/') run.pop_back();
+    net::writeTrainingPlot(out + "/curves.png", out + "/curves.svg", trainer.csvRows(),
+                           std::filesystem::path(run).filename().string());
+    std::printf("wrote %s/final.smac%s%s, %s/log.csv, %s/curves.png (.svg)\n", out.c_str(),
                 std::filesystem::exists(out + "/final_ema.smac") ? (", " + out + "/final_ema.smac").c_str() : "",
                 std::filesystem::exists(out + "/best.smac") ? (" and " + out + "/best.smac").c_str() : "", out.c_str(),
                 out.c_str());

@@ -17,3 +17,8 @@ if(TARGET pcl_smac_net)
     target_compile_definitions(smac_score_model PRIVATE PCL_SMAC_HAVE_SIM=1)
   endif()
 endif()
+
+# smac_plot_training: the chart of a training log (PNG and SVG).
+if(TARGET pcl_smac_net)
+  pcl_smac_tool(smac_plot_training SOURCES smac_plot_training.cpp LIBS pcl_smac_net)
+endif()

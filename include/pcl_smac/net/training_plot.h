@@ -1,20 +1,22 @@
 #pragma once
 /// \file training_plot.h
-/// A PNG line chart of a training log (log.csv rows): top panel the loss terms (total in
-/// black, wce red, Lovasz blue, TV green, offset orange, repel purple, attract grey;
-/// each scaled to its own maximum), bottom panel the validation scores on [0, 1]
-/// (PQ black, PQ-things red, PQ-stuff blue, mIoU green), step on the horizontal axis.
+/// The chart of a training log (log.csv rows), drawn with PLplot (core/plot.h): the loss
+/// terms against the step on a log scale, the validation scores (PQ, PQ-things, PQ-stuff,
+/// mIoU) on [0, 1] against the step, and the learning rate on a log scale; a title naming
+/// the run, axes with units, a legend per panel.
 
 #include <string>
 #include <vector>
 
-#include "pcl_smac/core/image_output.h"
+#include "pcl_smac/core/plot.h"
 
 namespace pcl_smac::net {
 
-/// Draws the chart of CSV rows (without the header) in the format of csvHeader().
-RgbImage plotTrainingCurves(const std::vector<std::string>& rows, int width = 900, int panel_height = 300);
-/// Draws and writes it (atomically).
-void writeTrainingPlot(const std::string& path, const std::vector<std::string>& rows);
+/// The chart of CSV rows (without the header) in the format of csvHeader(), titled with
+/// `run` (e.g. the run directory). Throws pcl_smac::Error for a row with too few columns.
+PlotFigure trainingFigure(const std::vector<std::string>& rows, const std::string& run);
+/// Writes it as PNG to `png_path` and as SVG to `svg_path` (atomically).
+void writeTrainingPlot(const std::string& png_path, const std::string& svg_path,
+                       const std::vector<std::string>& rows, const std::string& run);
 
 }  // namespace pcl_smac::net
