@@ -1,13 +1,13 @@
 // smac_segment: panoptic segmentation of one scan (.pcd or KITTI .bin) with
 // pcl::SMACPanopticSegmentation; writes a PointXYZL PCD (label = raw id | instance << 16)
-// and, with --color, a PointXYZRGBL PCD for pcl_viewer and a PNG (bird's-eye view and
-// range view side by side). Prints the points per class, the instances and the time.
+// and, with --color, a PointXYZRGBL PCD for pcl_viewer and a PNG figure (bird's-eye view
+// with a class key, a scale and the sensor origin, the range view; with --labels the
+// ground truth and the wrongly classified points beside it) with its key as CSV. Prints the
+// points per class (the key's counts), the instances and the time.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <optional>
-#include <set>
 
 #include <boost/program_options.hpp>
 
@@ -15,6 +15,7 @@
 #include "common/tool_main.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/panoptic_evaluator.h"
+#include "pcl_smac/core/panoptic_figure.h"
 #include "pcl_smac/core/panoptic_render.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 
@@ -42,7 +43,8 @@ int main(int argc, char** argv) {
         ("labels", po::value(&labels_path), "ground-truth .label of IN: print PQ against it")
         ("oracle", "use the ground truth of --labels instead of the network (instance step alone)")
         ("params", po::value(&params_path), "pipeline parameters YAML (see docs/clustering.md)")
-        ("color", "also write OUT_color.pcd (PointXYZRGBL) and OUT.png (BEV | range view)")
+        ("color", "also write OUT_color.pcd (PointXYZRGBL), OUT.png (BEV, key, range view) and OUT_key.csv")
+        ("outlines", "with --color: a box and the id around every instance in OUT.png")
         ("threads", po::value(&threads)->default_value(0), "threads for the network (0 = all cores)");
     po::positional_options_description pos;
     pos.add("input", 1).add("output", 1);
@@ -51,8 +53,10 @@ int main(int argc, char** argv) {
     if (input.empty() || output.empty()) throw tools::UsageError{"need IN and OUT.pcd"};
     if (vm->count("oracle") && labels_path.empty()) throw tools::UsageError{"--oracle needs --labels"};
     const bool color = vm->count("color") > 0;
-    const std::string color_pcd = withSuffix(output, "_color.pcd"), png = withSuffix(output, ".png");
-    for (const std::string& out : color ? std::vector<std::string>{output, color_pcd, png} : std::vector<std::string>{output}) {
+    const std::string color_pcd = withSuffix(output, "_color.pcd"), png = withSuffix(output, ".png"),
+                      key_csv = withSuffix(output, "_key.csv");
+    for (const std::string& out :
+         color ? std::vector<std::string>{output, color_pcd, png, key_csv} : std::vector<std::string>{output}) {
       tools::refuseOverwrite(input, out);
       if (!labels_path.empty()) tools::refuseOverwrite(labels_path, out);
     }
@@ -82,23 +86,22 @@ int main(int argc, char** argv) {
       throw Error(input + ": segmentation failed (see the message above)");
     writePcd(output, labelled);
 
-    // Per-class counts and instances.
+    // Per-class counts and instances (the figure's key).
     const std::vector<std::uint32_t> labels = labelsOf(labelled);
-    std::map<std::uint32_t, std::size_t> points_of;
-    std::map<std::uint32_t, std::set<std::uint32_t>> instances_of;
-    for (const std::uint32_t l : labels) {
-      ++points_of[semanticOf(l)];
-      if (instanceOf(l) > 0) instances_of[semanticOf(l)].insert(instanceOf(l));
-    }
+    const std::vector<ClassKeyEntry> key = classKey(labels, classes, truth);
     std::printf("%s: %zu points, %zu instances (backend %s, semantics %s)\n", input.c_str(), cloud->size(),
                 instances.size(), backend.c_str(), seg.getSemanticBackend()->name().c_str());
-    std::printf("  %-16s %9s %9s\n", "class", "points", "instances");
-    for (const auto& [raw, n] : points_of)
-      std::printf("  %-16s %9zu %9zu\n", classes.rawName(raw).c_str(), n,
-                  instances_of.count(raw) ? instances_of[raw].size() : std::size_t{0});
+    std::printf("  %-20s %9s %9s%s\n", "class", "points", "instances", truth.empty() ? "" : "     truth");
+    for (const ClassKeyEntry& e : key) {
+      std::printf("  %-20s %9zu %9zu", e.name.c_str(), e.points, e.instances);
+      if (!truth.empty()) std::printf(" %9zu", e.truth_points);
+      std::printf("\n");
+    }
     const PanopticResult& r = seg.getLastResult();
-    std::printf("time: %.1f ms (projection %.1f, network %.1f, instances %.1f, labelling %.1f; %.1f ms in segment())\n",
-                r.totalMs(), r.projection_ms, r.network_ms, r.instance_ms, r.labelling_ms, wall_ms);
+    char times[200];
+    std::snprintf(times, sizeof times, "%.1f ms (projection %.1f, network %.1f, instances %.1f, labelling %.1f",
+                  r.totalMs(), r.projection_ms, r.network_ms, r.instance_ms, r.labelling_ms);
+    std::printf("time: %s; %.1f ms in segment())\n", times, wall_ms);
     if (!truth.empty()) {
       PanopticEvaluator eval(classes);
       eval.addScan(labels, truth, output, labels_path);
@@ -112,8 +115,14 @@ int main(int argc, char** argv) {
       toColoredCloud(*cloud, labels, classes, colored);
       writePcd(color_pcd, colored);
       const RangeImage image = RangeProjection(seg.getSensor()).project(*cloud);
-      writePng(png, sideBySide(renderBev(*cloud, labels, classes), renderRangeView(image, labels, classes)));
-      std::printf("wrote %s (pcl_viewer %s) and %s\n", color_pcd.c_str(), color_pcd.c_str(), png.c_str());
+      PanopticFigureOptions fo;
+      fo.title = std::filesystem::path(input).filename().string() + ": " + std::to_string(cloud->size()) +
+                 " points, " + std::to_string(instances.size()) + " instances";
+      fo.subtitle = "semantics " + seg.getSemanticBackend()->name() + ", backend " + backend + "; time " + times + ")";
+      fo.instance_outlines = vm->count("outlines") > 0;
+      writePanopticFigure(renderPanopticFigure(*cloud, labels, image, classes, fo, truth), png, key_csv);
+      std::printf("wrote %s (pcl_viewer %s), %s and %s\n", color_pcd.c_str(), color_pcd.c_str(), png.c_str(),
+                  key_csv.c_str());
     }
     return 0;
   });

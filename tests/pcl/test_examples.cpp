@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
@@ -10,10 +11,12 @@
 #include "pcl_smac/core/dataset.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/read_file.h"
 #include "test_support.h"
 #ifndef PCL_SMAC_TOOLS_DIR
 #define PCL_SMAC_TOOLS_DIR PCL_SMAC_BINARY_DIR "/tools"
 #endif
+#include "tools/png_header.h"
 #include "tools/tool_runner.h"
 
 using pcl_smac_test::runTool;
@@ -64,6 +67,49 @@ TEST(SmacSegment, WritesLabelsColouredPcdAndPng) {
   }
   EXPECT_GT(coloured, scan.size() * 9 / 10);
   EXPECT_GT(std::filesystem::file_size(dir.file("out.png")), 10000u);
+}
+
+// The figure's key (OUT_key.csv, the twin of the key drawn in OUT.png) lists exactly the
+// classes of the printed per-class table, with the same counts.
+TEST(SmacSegment, FigureKeyMatchesThePrintedCounts) {
+  ScratchDir dir;
+  const auto r = runTool(kExamples + "smac_segment", {kScan, dir.file("out.pcd"), "--labels", kLabels, "--oracle",
+                                                      "--color", "--outlines"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<std::string> printed;  // "name points instances truth" of the table
+  std::istringstream out(r.output);
+  std::string line;
+  bool in_table = false;
+  while (std::getline(out, line)) {
+    if (line.rfind("  class ", 0) == 0) {
+      in_table = true;
+      continue;
+    }
+    if (!in_table) continue;
+    if (line.rfind("  ", 0) != 0) break;
+    std::istringstream cells(line);
+    std::string name, points, instances, truth;
+    cells >> name >> points >> instances >> truth;
+    printed.push_back(name + " " + points + " " + instances + " " + truth);
+  }
+  std::vector<std::string> keyed;
+  std::istringstream csv(pcl_smac::readWholeFile(dir.file("out_key.csv")));
+  std::getline(csv, line);
+  EXPECT_EQ(line, "raw_id,class,r,g,b,points,instances,truth_points");
+  while (std::getline(csv, line)) {
+    std::vector<std::string> c;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) c.push_back(cell);
+    ASSERT_EQ(c.size(), 8u) << line;
+    keyed.push_back(c[1] + " " + c[5] + " " + c[6] + " " + c[7]);
+  }
+  EXPECT_GE(keyed.size(), 5u);
+  EXPECT_EQ(keyed, printed) << r.output;
+  // Prediction, truth and errors (640 px each) beside the key, the range view below.
+  const auto [w, h] = pcl_smac_test::pngSize(dir.file("out.png"));
+  EXPECT_GE(w, 3u * (640 + 72) + 330);
+  EXPECT_GE(h, 640u + 2 * 256);
 }
 
 TEST(SmacSegment, BadInputsFailClearly) {
