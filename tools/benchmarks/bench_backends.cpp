@@ -19,6 +19,9 @@
 // ratio to SMAC on the same semantics (--threads=N limits TBB), and PQ-things (the
 // reference mean over the 8 thing classes) and PQ over the thing classes present in the
 // ground truth.
+// --figures=DIR writes one figure per semantics source and backend (DIR/<semantics>_<backend>.png
+// and its key as _key.csv): the first scan, prediction next to the ground truth with the
+// wrongly classified points, instance outlines with ids.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -36,6 +39,7 @@
 
 #include "bench_support.h"
 #include "pcl_smac/core/panoptic_evaluator.h"
+#include "pcl_smac/core/panoptic_figure.h"
 #include "pcl_smac/core/panoptic_pipeline.h"
 #include "pcl_smac/core/voting.h"
 #include "pcl_smac/facade_support.h"
@@ -50,6 +54,7 @@ using bench_support::threadCpuSeconds;
 int g_scans = 100;
 int g_first_seed = 2000000000;  // --first-seed=N; the default is smac_score_model's test seeds
 std::string g_model_path;  // --model=FILE; "" = the shipped model
+std::string g_figures_dir;  // --figures=DIR; "" = no figures
 
 struct Scan {
   Cloud cloud;
@@ -139,6 +144,7 @@ struct Row {
   std::vector<double> per_scan_ms;      // wall time, every repetition's scans
   std::vector<double> per_scan_cpu_ms;  // CPU time of the calling thread (the backends are single-threaded)
   double pq_things = 0, pq_present = 0, fg_points = 0, instances = 0;
+  std::vector<std::uint32_t> first_scan_labels;  // the labels of scans()[0], for the figure
 };
 std::map<std::pair<std::string, std::string>, Row> g_rows;  // (mode, backend)
 
@@ -184,7 +190,9 @@ void BM_Instances(benchmark::State& state, const std::string& backend_name, cons
                                      params.use_knn, params.knn, params.knn_lost_points_only);
     inst_total += static_cast<double>(removeSmallInstances(points.instance, params.min_points_per_instance));
     majorityVote(points.semantic, points.instance);
-    eval.addScan(encodeLabels(points, classes()), scan.labels);
+    std::vector<std::uint32_t> labels = encodeLabels(points, classes());
+    eval.addScan(labels, scan.labels);
+    if (index == 0) row.first_scan_labels = std::move(labels);
     fg_total += static_cast<double>(fg.points.size());
     ++i;
   }
@@ -266,6 +274,28 @@ void printTable() {
   }
 }
 
+// One figure per row of the table: the first scan, prediction | truth | wrong class.
+void writeFigures() {
+  if (g_figures_dir.empty()) return;
+  const Scan& scan = scans()[0];
+  const RangeImage image = RangeProjection(SensorParams::hdl64()).project(scan.cloud);
+  for (const auto& [key, row] : g_rows) {
+    if (row.first_scan_labels.size() != scan.cloud.size()) continue;
+    PanopticFigureOptions o;
+    o.title = "bench_backends: backend " + key.second + ", semantics " + key.first + ", scan seed " +
+              std::to_string(g_first_seed);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "over %d scans: PQ-things %.4f, instance step median %.2f ms wall, %.2f ms CPU per scan",
+                  g_scans, row.pq_things, median(row.per_scan_ms), median(row.per_scan_cpu_ms));
+    o.subtitle = buf;
+    o.instance_outlines = true;
+    const std::string base = g_figures_dir + "/" + key.first + "_" + key.second;
+    writePanopticFigure(renderPanopticFigure(scan.cloud, row.first_scan_labels, image, classes(), o, scan.labels),
+                        base + ".png", base + "_key.csv");
+    std::printf("wrote %s.png\n", base.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -275,6 +305,7 @@ int main(int argc, char** argv) {
   flags.int_flag("--first-seed=", &g_first_seed, 0);
   flags.int_flag("--threads=", &threads, 1);
   flags.string_flag("--model=", &g_model_path);
+  flags.string_flag("--figures=", &g_figures_dir);
   std::vector<char*> args = flags.take(argc, argv);
   // --threads=N limits TBB (KNN, simulator) to N threads; default: all cores.
   std::unique_ptr<tbb::global_control> limit;
@@ -299,5 +330,11 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   printTable();
+  try {
+    writeFigures();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_backends: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }
