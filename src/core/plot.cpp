@@ -94,13 +94,20 @@ void drawFigure(const PlotFigure& f, double dpi) {
   plcol0(kInk);
   plschr(charMm(16, dpi), 1.0);
   plptex(W / 2, 34, 1, 0, 0.5, escaped(f.title).c_str());
+  // One step axis for every panel, so that the panels line up.
+  Range shared_x;
+  for (const PlotPanel& p : f.panels) {
+    Range x, y;
+    panelRanges(p, x, y);
+    shared_x.add(x.lo), shared_x.add(x.hi);
+  }
   for (std::size_t k = 0; k < f.panels.size(); ++k) {
     const PlotPanel& p = f.panels[k];
     const double top = 60 + f.panel_height * static_cast<double>(k) + 36, bottom = top + f.panel_height - 36 - 56;
     plvpor(80 / W, 1 - 200 / W, 1 - bottom / H, 1 - top / H);
-    Range x, y;
+    Range x = shared_x, y;
     panelRanges(p, x, y);
-    plwind(x.lo, x.hi, y.lo, y.hi);
+    plwind(shared_x.lo, shared_x.hi, y.lo, y.hi);
     plschr(charMm(11, dpi), 1.0);
     const std::string ybox = p.log_y ? "bcnstlv" : "bcnstv";
     plcol0(kGrid);
@@ -152,7 +159,7 @@ void drawFigure(const PlotFigure& f, double dpi) {
     if (!names.empty()) {
       PLFLT lw = 0, lh = 0;
       plschr(charMm(11, dpi), 1.0);
-      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_TOP,
+      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT,
                0.02, 0.0, 0.05, kBackground, kInk, 1, static_cast<PLINT>(names.size()), 1,
                static_cast<PLINT>(names.size()), opts.data(), 1.0, 1.0, 2.0, 0.0, text_colours.data(),
                name_ptrs.data(), nullptr, nullptr, nullptr, nullptr, line_colours.data(), line_styles.data(),

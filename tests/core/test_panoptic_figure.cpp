@@ -101,9 +101,9 @@ TEST(PanopticFigure, ComparesWithTheTruthAndCountsTheWrongPoints) {
   EXPECT_EQ(fig.views.size(), 3u);
   EXPECT_EQ(fig.wrong_points, 25u);
   ASSERT_EQ(fig.entries.size(), 4u);  // building is present in the truth
-  EXPECT_EQ(fig.entries[1].name, "building");
-  EXPECT_EQ(fig.entries[1].points, 0u);
-  EXPECT_EQ(fig.entries[1].truth_points, 25u);
+  EXPECT_EQ(fig.entries[2].name, "building");  // raw ids 10, 40, 50, 70
+  EXPECT_EQ(fig.entries[2].points, 0u);
+  EXPECT_EQ(fig.entries[2].truth_points, 25u);
   EXPECT_TRUE(hasPixel(fig.image, fig.key, classes.rawColor(50)));
   EXPECT_TRUE(hasPixel(fig.image, fig.views[2], {255, 40, 40}));  // the wrong points, in red
 }
