@@ -22,3 +22,8 @@ endif()
 if(TARGET pcl_smac_net)
   pcl_smac_tool(smac_adapt_bn SOURCES smac_adapt_bn.cpp LIBS pcl_smac_net)
 endif()
+
+# smac_plot_training: the chart of a training log (PNG and SVG).
+if(TARGET pcl_smac_net)
+  pcl_smac_tool(smac_plot_training SOURCES smac_plot_training.cpp LIBS pcl_smac_net)
+endif()
