@@ -40,7 +40,7 @@ while [ $# -gt 0 ]; do
     --build-dir) build="$2"; build_set=1; shift 2 ;;
     --no-build) no_build=1; shift ;;
     --valgrind) valgrind=1; shift ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
