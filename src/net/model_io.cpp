@@ -189,6 +189,7 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
   // A signed parse: "-5" must not wrap around to a huge size_t.
   const auto weights_bytes = parseNumber<long long>(kv, "weights_bytes", source);
   if (weights_bytes <= 0) throw fileError(source, "model header: weights_bytes must be positive");
+  const auto stored_crc = parseNumber<unsigned long long>(kv, "weights_crc32", source);
   const std::streamoff pos = in.tellg();  // -1 when the header ends the file without a newline
   const std::size_t offset = pos < 0 ? bytes.size() : static_cast<std::size_t>(pos);
   if (static_cast<unsigned long long>(weights_bytes) > bytes.size() - offset)
@@ -196,7 +197,6 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
                                 std::to_string(weights_bytes) + " weight bytes)");
   // LibTorch's archive reader is not hardened against corrupt input: it only gets bytes
   // whose checksum the writer stored.
-  const auto stored_crc = parseNumber<unsigned long long>(kv, "weights_crc32", source);
   const std::uint32_t crc = crc32Of(bytes.data() + offset, static_cast<std::size_t>(weights_bytes));
   if (stored_crc != crc)
     throw fileError(source, "corrupt model file: the weights' CRC-32 is " + std::to_string(crc) +
