@@ -63,10 +63,8 @@ int main(int argc, char** argv) {
     const net::ModelInfo info = loaded.info;
     auto backend = std::make_shared<net::NetBackend>(std::move(loaded), model);
     backend->setNumberOfThreads(threads);
-    PanopticParams params;
-    params.instance.cell_size = static_cast<float>(info.sma.cell_size);
-    params.instance.sma_kernel = info.sma.kernel;
-    params.instance.bfs_radius = bfs_radius > 0 ? bfs_radius : static_cast<float>(info.bfs_radius);
+    PanopticParams params = net::pipelineParams(info);
+    if (bfs_radius > 0) params.instance.bfs_radius = bfs_radius;
     if (bfs_radius > 0) params.bfs_radius_by_class.clear();  // one radius asked for: for every class
     params.use_knn = use_knn;
     if (!params_file.empty()) {

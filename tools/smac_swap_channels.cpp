@@ -228,10 +228,7 @@ int main(int argc, char** argv) {
     const net::ModelInfo info = loaded.info;
     auto backend = std::make_shared<net::NetBackend>(std::move(loaded), model);
     backend->setNumberOfThreads(threads);
-    PanopticParams params;
-    params.instance.cell_size = static_cast<float>(info.sma.cell_size);
-    params.instance.sma_kernel = info.sma.kernel;
-    params.instance.bfs_radius = static_cast<float>(info.bfs_radius);
+    const PanopticParams params = net::pipelineParams(info);
     const PanopticPipeline pipeline(backend, classes, params, info.sensor);
 
     // The simulated side: remission per class and the lasers' median elevations.

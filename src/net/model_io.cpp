@@ -255,4 +255,12 @@ void copyWeights(SmacNet& from, SmacNet& to) {
   for (auto& b : to->named_buffers()) b.value().copy_(srcb[b.key()]);
 }
 
+PanopticParams pipelineParams(const ModelInfo& info) {
+  PanopticParams params;
+  params.instance.cell_size = static_cast<float>(info.sma.cell_size);
+  params.instance.sma_kernel = info.sma.kernel;
+  params.instance.bfs_radius = static_cast<float>(info.bfs_radius);
+  return params;
+}
+
 }  // namespace pcl_smac::net

@@ -25,7 +25,7 @@ const std::string kTrain = std::string(PCL_SMAC_TOOLS_DIR) + "/smac_train";
 std::vector<std::string> tinyRun(const std::string& out, int batch) {
   return {kTrain, "--out", out, "--steps", "20", "--batch", std::to_string(batch), "--crop", "64", "--scan-reuse", "1",
           "--sensor", "vlp16", "--width", "4", "--threads", "1", "--seed", "5", "--warmup", "2",
-          "--checkpoint-every", "20", "--val-scans", "0", "--log-every", "5", "--lr", "0.001"};
+          "--checkpoint-every", "20", "--val-scans", "0", "--log-every", "5", "--lr", "0.001", "--randomize", "0"};
 }
 
 std::vector<std::string> asRank(std::vector<std::string> args, int rank, int port) {

@@ -134,10 +134,7 @@ void BM_Pipeline(benchmark::State& state, const std::string& preset) {
   const Model model = makeModel(preset);
   NetBackend& backend = *model.backend;
   const Cloud& cloud = scan();
-  PanopticParams params;
-  params.instance.cell_size = static_cast<float>(backend.info().sma.cell_size);
-  params.instance.sma_kernel = backend.info().sma.kernel;
-  params.instance.bfs_radius = static_cast<float>(backend.info().bfs_radius);
+  const PanopticParams params = pipelineParams(backend.info());
   const PanopticPipeline pipeline(model.backend, classes(), params, backend.sensor());
   const InstanceParams radii = resolveInstanceParams(params, classes());  // per-class BFS radii, SMA kernels
   const RangeProjection projection(backend.sensor(), backend.info().normalization);

@@ -10,6 +10,7 @@
 #include <map>
 #include <string>
 
+#include "pcl_smac/core/panoptic_pipeline.h"
 #include "pcl_smac/core/range_projection.h"
 #include "pcl_smac/core/sensor.h"
 #include "pcl_smac/net/net_config.h"
@@ -47,6 +48,10 @@ void saveModel(const std::string& path, SmacNet& net, const ModelInfo& info);
 /// `expected_classes` > 0 makes a different class count an error.
 LoadedModel parseModel(const std::string& bytes, const std::string& source, int expected_classes = -1);
 LoadedModel readModel(const std::string& path, int expected_classes = -1);
+
+/// The pipeline parameters a model file implies: the pipeline's defaults with the model's
+/// BEV cell, SMA kernel and BFS radius.
+PanopticParams pipelineParams(const ModelInfo& info);
 
 /// Copies parameters and buffers from `from` into `to` (same architecture).
 void copyWeights(SmacNet& from, SmacNet& to);
