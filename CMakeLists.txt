@@ -55,6 +55,9 @@ if(PCL_SMAC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined,float-cast-overflow)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+  # Line tables are all a sanitizer report needs (file:line in every frame); full debug
+  # information of LibTorch's templates would make the sanitizer builds much slower.
+  add_compile_options(-g1)
 endif()
 
 set(PCL_SMAC_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -22,13 +22,6 @@
 namespace po = boost::program_options;
 using namespace pcl_smac;
 
-namespace {
-std::string withSuffix(const std::string& path, const std::string& suffix) {
-  const std::filesystem::path p(path);
-  return (p.parent_path() / (p.stem().string() + suffix)).string();
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   return tools::runTool("smac_segment", [&]() {
     std::string input, output, backend, sensor, model, labels_path, params_path;
@@ -53,8 +46,8 @@ int main(int argc, char** argv) {
     if (input.empty() || output.empty()) throw tools::UsageError{"need IN and OUT.pcd"};
     if (vm->count("oracle") && labels_path.empty()) throw tools::UsageError{"--oracle needs --labels"};
     const bool color = vm->count("color") > 0;
-    const std::string color_pcd = withSuffix(output, "_color.pcd"), png = withSuffix(output, ".png"),
-                      key_csv = withSuffix(output, "_key.csv");
+    const std::string color_pcd = tools::withSuffix(output, "_color.pcd"), png = tools::withSuffix(output, ".png"),
+                      key_csv = tools::withSuffix(output, "_key.csv");
     for (const std::string& out :
          color ? std::vector<std::string>{output, color_pcd, png, key_csv} : std::vector<std::string>{output}) {
       tools::refuseOverwrite(input, out);

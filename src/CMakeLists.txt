@@ -41,10 +41,15 @@ if(PCL_SMAC_NET_SOURCES)
   if(TARGET pcl_smac_sim)
     target_link_libraries(pcl_smac_net PUBLIC pcl_smac_sim)
   endif()
+  # LibTorch's headers dominate the compile time of every file of the library: parse them
+  # once per build (the tests do the same).
+  target_precompile_headers(pcl_smac_net PRIVATE <torch/torch.h>)
   # The fused CLSA kernel's exp loop vectorises only when the compiler may assume that
   # float compares and conversions do not trap (they do not: no FP exceptions are enabled).
+  # Its options differ from the library's, so it parses the headers itself.
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/net/clsa_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/net/clsa_kernels.cpp PROPERTIES
+      COMPILE_OPTIONS -fno-trapping-math SKIP_PRECOMPILE_HEADERS ON)
   endif()
 endif()
 

@@ -5,6 +5,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -58,6 +59,17 @@ inline pcl::PointXYZI polarPoint(double r, double az_deg, double el_deg, float i
   p.intensity = intensity;
   return p;
 }
+
+/// A cloud built point by point from polar coordinates, with a ground-truth label per point.
+struct LabelledScan {
+  pcl_smac::Cloud cloud;
+  std::vector<std::uint32_t> labels;
+
+  void add(double r, double az_deg, double el_deg, std::uint32_t label, float intensity = 0.5f) {
+    cloud.push_back(polarPoint(r, az_deg, el_deg, intensity));
+    labels.push_back(label);
+  }
+};
 
 /// The message of the pcl_smac::Error that `f` throws, or "" when it throws none.
 inline std::string errorOf(const std::function<void()>& f) {

@@ -1,5 +1,6 @@
 // smac_project: projects a scan (.bin or .pcd) onto a sensor's range image and writes it
-// as a PNG: depth on top and, when labels are given, the class colours below.
+// as a PNG figure: depth on top and, when labels are given, the class colours below, with a
+// title, axes and keys; OUT_text.txt holds the figure's texts, OUT_key.csv its class key.
 #include <cstdio>
 #include <optional>
 
@@ -8,10 +9,13 @@
 #include "common/scan_limit_options.h"
 #include "common/parse_options.h"
 #include "common/tool_main.h"
+#include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/image_output.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/panoptic_figure.h"
+#include "pcl_smac/core/range_figure.h"
 #include "pcl_smac/core/range_projection.h"
 
 namespace po = boost::program_options;
@@ -37,23 +41,37 @@ int main(int argc, char** argv) {
     if (!vm) return 0;  // --help
     if (input.empty() || output.empty()) throw tools::UsageError{"need IN and OUT.png"};
     if (row_scale < 1 || row_scale > 64) throw tools::UsageError{"--row-scale must be in 1..64"};
-    tools::refuseOverwrite(input, output);
-    if (!labels_path.empty()) tools::refuseOverwrite(labels_path, output);
+    const std::string text_path = tools::withSuffix(output, "_text.txt"), key_path = tools::withSuffix(output, "_key.csv");
+    for (const std::string& out : {output, text_path, key_path}) {
+      tools::refuseOverwrite(input, out);
+      if (!labels_path.empty()) tools::refuseOverwrite(labels_path, out);
+    }
 
     Cloud cloud;
     readCloud(input, cloud, limits);
     const RangeProjection projection(SensorParams::fromNameOrFile(sensor_name));
     const RangeImage image = projection.project(cloud);
-    std::vector<RgbImage> panels{colorizeRange(image)};
+    const SensorParams& sensor = projection.sensor();
+    RangeFigureOptions fo;
+    fo.title = input + " projected on " + sensor.name + " (" + std::to_string(image.width) + " x " +
+               std::to_string(image.height) + ")";
+    fo.row_scale = row_scale;
+    std::vector<RangeFigurePanel> panels{{"depth", colorizeRange(image)}};
     if (!labels_path.empty()) {
       const ClassConfig config = config_path.empty() ? ClassConfig::loadDefault() : ClassConfig::load(config_path);
       const auto labels = readLabels(labels_path, static_cast<long long>(cloud.size()), limits);
-      std::vector<int> pixel_ids(image.pixelCount(), -1);
-      for (std::size_t p = 0; p < pixel_ids.size(); ++p)
-        if (image.pixel_point[p] >= 0) pixel_ids[p] = static_cast<int>(semanticOf(labels[image.pixel_point[p]]));
-      panels.push_back(colorizeRawLabels(image, pixel_ids, config));
+      panels.push_back({"class of the point in each pixel (" + labels_path + ")",
+                        colorizeRawLabels(image, pixelRawClasses(image, labels), config)});
+      fo.classes = classKey(labels, config);
     }
-    writePng(output, scaleRows(stackVertically(panels), row_scale));
+    // The PNG first: the largest file fails first when the disk is full, leaving nothing.
+    writeRangeFigure(renderRangeFigure(panels, fo), output, text_path);
+    if (!fo.classes.empty()) {
+      const std::string csv = classKeyCsv(fo.classes);
+      writeFileAtomic(key_path, csv.data(), csv.size());
+      std::printf("classes (points of the scan):\n");
+      for (const ClassKeyEntry& e : fo.classes) std::printf("  %-20s %zu\n", e.name.c_str(), e.points);
+    }
     std::size_t occupied = 0;
     for (auto i : image.pixel_point) occupied += i >= 0;
     std::printf("%s: %zu points -> %d x %d image, %zu pixels occupied (%.1f%%), %zu points lost their pixel, "
@@ -61,7 +79,8 @@ int main(int argc, char** argv) {
                 input.c_str(), cloud.size(), image.height, image.width, occupied,
                 100.0 * occupied / image.pixelCount(), image.lost_points.size(), image.skipped_points,
                 image.out_of_fov_points);
-    std::printf("wrote %s\n", output.c_str());
+    std::printf("wrote %s and %s%s\n", output.c_str(), text_path.c_str(),
+                labels_path.empty() ? "" : (" and " + key_path).c_str());
     return 0;
   });
 }

@@ -23,6 +23,7 @@
 #include "pcl_smac/core/image_output.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/range_figure.h"
 #include "pcl_smac/sim/scan_statistics.h"
 #include "pcl_smac/sim/simulator.h"
 
@@ -174,14 +175,18 @@ std::string checksReport(const std::vector<sim::RealismCheck>& checks) {
   return o.str();
 }
 
-/// A real range image above a simulated one, coloured by depth, rows repeated so they show.
-void writeRangeImages(const std::string& path, const sim::RangeImageStatistics& real, const sim::RangeImageStatistics& simu) {
+/// A real range image above a simulated one, coloured by depth, rows repeated so they show,
+/// with a title, axes and the depth key; its texts go to PATH_text.txt.
+void writeRangeImages(const std::string& path, const sim::RangeImageStatistics& real, const sim::RangeImageStatistics& simu,
+                      const std::string& sensor_name, std::uint64_t seed) {
   if (real.scans() == 0 || simu.scans() == 0) throw Error("--png needs real scans (--real) and simulated ones");
-  RgbImage gap(real.firstImage().width, 8);
-  std::fill(gap.rgb.begin(), gap.rgb.end(), std::uint8_t{255});
-  const int factor = std::max(1, 256 / std::max(1, real.firstImage().height));
-  writePng(path, stackVertically({scaleRows(colorizeRange(real.firstImage()), factor), gap,
-                                  scaleRows(colorizeRange(simu.firstImage()), factor)}));
+  RangeFigureOptions fo;
+  fo.title = "range images projected on " + real.projection().sensor().name + ": a real scan above a simulated one";
+  fo.row_scale = std::max(1, 256 / std::max(1, real.firstImage().height));
+  const std::vector<RangeFigurePanel> panels{
+      {"real: the first scan of --real", colorizeRange(real.firstImage())},
+      {"simulated: " + sensor_name + ", seed " + std::to_string(seed), colorizeRange(simu.firstImage())}};
+  writeRangeFigure(renderRangeFigure(panels, fo), path, tools::withSuffix(path, "_text.txt"));
 }
 
 }  // namespace
@@ -213,7 +218,7 @@ int main(int argc, char** argv) {
     sim::RangeImageStatistics real_image(projection), simu_image(projection);
     for (const std::string& root : real_roots)
       for (const ScanFile& file : listScanFiles(root)) {
-        for (const std::string& output : {out, png})
+        for (const std::string& output : {out, png, png.empty() ? png : tools::withSuffix(png, "_text.txt")})
           if (!output.empty()) {
             tools::refuseOverwrite(file.scan, output);
             if (!file.labels.empty()) tools::refuseOverwrite(file.labels, output);
@@ -252,7 +257,7 @@ int main(int argc, char** argv) {
     std::string text = report(real, simu, config, "real", "simulated") + rangeImageReport(real_image, simu_image, config);
     if (real_image.scans() > 0) text += checksReport(sim::checkRealism(real_image, simu_image, config));
     std::cout << text;
-    if (!png.empty()) writeRangeImages(png, real_image, simu_image);
+    if (!png.empty()) writeRangeImages(png, real_image, simu_image, sensor_name, seed);
     if (!out.empty()) writeFileAtomic(out, text.data(), text.size());
     return 0;
   });

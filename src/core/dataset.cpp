@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -23,9 +24,11 @@ std::vector<int> parseSequenceList(const std::string& text) {
   std::stringstream ss(text);
   std::string item;
   auto toInt = [&](const std::string& s) {
-    if (s.empty() || !std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); }))
-      throw Error("bad sequence list '" + text + "': '" + s + "' is not a number");
-    return std::stoi(s);
+    int v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || s.front() == '-' || ec != std::errc() || end != s.data() + s.size())
+      throw Error("bad sequence list '" + text + "': '" + s + "' is not a sequence number");
+    return v;
   };
   while (std::getline(ss, item, ',')) {
     const auto dash = item.find('-');
@@ -52,7 +55,7 @@ std::vector<int> SemanticKittiDataset::sequences() const {
   std::vector<int> out;
   for (const auto& e : fs::directory_iterator(fs::path(root_) / "sequences")) {
     const std::string n = e.path().filename().string();
-    if (e.is_directory() && !n.empty() &&
+    if (e.is_directory() && !n.empty() && n.size() <= 9 &&
         std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c); }))
       out.push_back(std::stoi(n));
   }

@@ -25,14 +25,28 @@ Rgb turbo(float t) {
 
 }  // namespace
 
+Rgb depthColour(float d, float max_range) {
+  return turbo(1.0f - std::sqrt(std::clamp(d, 0.0f, max_range) / max_range));
+}
+
 RgbImage colorizeRange(const RangeImage& image, float max_range) {
   RgbImage out(image.width, image.height);
   for (int r = 0; r < image.height; ++r)
     for (int c = 0; c < image.width; ++c) {
       const float d = image.range[image.index(r, c)];
-      if (d >= 0.0f) out.set(c, r, turbo(1.0f - std::sqrt(std::min(d, max_range) / max_range)));
+      if (d >= 0.0f) out.set(c, r, depthColour(d, max_range));
     }
   return out;
+}
+
+std::vector<int> pixelRawClasses(const RangeImage& image, const std::vector<std::uint32_t>& labels) {
+  if (labels.size() != image.point_pixel.size())
+    throw Error("pixelRawClasses: " + std::to_string(labels.size()) + " labels for a scan of " +
+                std::to_string(image.point_pixel.size()) + " points");
+  std::vector<int> ids(image.pixelCount(), -1);
+  for (std::size_t p = 0; p < ids.size(); ++p)
+    if (image.pixel_point[p] >= 0) ids[p] = static_cast<int>(semanticOf(labels[static_cast<std::size_t>(image.pixel_point[p])]));
+  return ids;
 }
 
 RgbImage colorizeRawLabels(const RangeImage& image, const std::vector<int>& pixel_raw_ids,

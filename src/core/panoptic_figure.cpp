@@ -10,20 +10,19 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/panoptic_render.h"
 #include "pcl_smac/core/plot.h"
+#include "figure_drawing.h"
 
 namespace pcl_smac {
 namespace {
 
+using detail::blit;
+using detail::drawKey;
+using detail::kKeyHeader;
+using detail::kKeyRow;
+
 // Layout, pixels.
 constexpr int kMargin = 20, kTitleBand = 76, kCaption = 26, kAxisLeft = 72, kAxisBottom = 58, kKeyGap = 36;
-constexpr int kKeyRow = 22, kKeyHeader = 34;
 const Rgb kInk{0, 0, 0}, kWhite{255, 255, 255}, kWrong{255, 40, 40}, kRight{150, 150, 150}, kNoTruth{60, 60, 60};
-
-void blit(RgbImage& dst, const RgbImage& src, int x0, int y0) {
-  for (int y = 0; y < src.height; ++y)
-    std::copy_n(src.rgb.begin() + static_cast<std::size_t>(y) * src.width * 3, static_cast<std::size_t>(src.width) * 3,
-                dst.rgb.begin() + (static_cast<std::size_t>(y + y0) * dst.width + x0) * 3);
-}
 
 // The longest of 1, 2, 5 x 10^k metres not above a quarter of the view's half width.
 double scaleBarMetres(float extent) {
@@ -84,22 +83,6 @@ void drawInstanceOutlines(ImageCanvas& canvas, const PixelBox& v, const Cloud& c
     const Rgb c = instanceColor(id);
     canvas.rectangle(v.x0 + b.x0 - 2, v.y0 + b.y0 - 2, v.x0 + b.x1 + 2, v.y0 + b.y1 + 2, c, 1.5);
     canvas.text(v.x0 + b.x0 - 2, v.y0 + b.y0 - 9, count(id), 10, c);
-  }
-}
-
-void drawKey(ImageCanvas& canvas, const PixelBox& k, const std::vector<ClassKeyEntry>& key, bool with_truth, int row_h) {
-  canvas.fill(k.x0, k.y0, k.x1, k.y1, {248, 248, 248});
-  canvas.rectangle(k.x0, k.y0, k.x1, k.y1, kInk, 1);
-  canvas.text(k.x0 + 10, k.y0 + 18, "class", 13, kInk);
-  canvas.text(k.x1 - 10, k.y0 + 18, with_truth ? "points: predicted / truth" : "points", 13, kInk, 1.0);
-  for (std::size_t i = 0; i < key.size(); ++i) {
-    const double y = k.y0 + kKeyHeader + static_cast<double>(i) * row_h;
-    canvas.fill(k.x0 + 10, y, k.x0 + 26, y + std::min(16, row_h - 2), key[i].colour);
-    canvas.rectangle(k.x0 + 10, y, k.x0 + 26, y + std::min(16, row_h - 2), kInk, 0.5);
-    const double ty = y + std::min(16, row_h - 2) / 2.0;
-    canvas.text(k.x0 + 34, ty, key[i].name, 12, kInk);
-    canvas.text(k.x1 - 10, ty, with_truth ? count(key[i].points) + " / " + count(key[i].truth_points) : count(key[i].points),
-                12, kInk, 1.0);
   }
 }
 

@@ -20,18 +20,25 @@ std::vector<double> linspace(double a, double b, int n) {
   return v;
 }
 
+// A spinning sensor's image size, vertical field of view (deg), range limit and mount height.
+SensorParams spinningSensor(const char* name, int height, int width, double fov_up_deg,
+                            double fov_down_deg, double max_range, double mount_height) {
+  SensorParams s;
+  s.name = name;
+  s.height = height;
+  s.width = width;
+  s.fov_up_deg = fov_up_deg;
+  s.fov_down_deg = fov_down_deg;
+  s.max_range = max_range;
+  s.mount_height = mount_height;
+  return s;
+}
+
 }  // namespace
 
 SensorParams SensorParams::hdl64() {
-  SensorParams s;
-  s.name = "hdl64";
-  s.height = 64;
-  s.width = 2048;
-  s.fov_up_deg = 3.0;
-  s.fov_down_deg = -25.0;
+  SensorParams s = spinningSensor("hdl64", 64, 2048, 3.0, -25.0, 120.0, 1.73);
   s.min_range = 0.9;
-  s.max_range = 120.0;
-  s.mount_height = 1.73;
   // The HDL-64E has two laser blocks: the upper 32 lasers cover +2.0 .. -8.33 deg at
   // about 1/3 deg spacing, the lower 32 cover -8.83 .. -24.8 deg at about 1/2 deg.
   s.beam_elevations_deg = linspace(2.0, -8.33, 32);
@@ -41,41 +48,20 @@ SensorParams SensorParams::hdl64() {
 }
 
 SensorParams SensorParams::hdl32() {
-  SensorParams s;
-  s.name = "hdl32";
-  s.height = 32;
-  s.width = 1024;
-  s.fov_up_deg = 10.0;
-  s.fov_down_deg = -30.0;
-  s.max_range = 70.0;
-  s.mount_height = 1.84;
+  SensorParams s = spinningSensor("hdl32", 32, 1024, 10.0, -30.0, 70.0, 1.84);
   s.beam_elevations_deg = linspace(10.67, -30.67, 32);
   return s;
 }
 
 SensorParams SensorParams::vlp16() {
-  SensorParams s;
-  s.name = "vlp16";
-  s.height = 16;
-  s.width = 1024;
-  s.fov_up_deg = 15.0;
-  s.fov_down_deg = -15.0;
-  s.max_range = 100.0;
-  s.mount_height = 1.5;
+  SensorParams s = spinningSensor("vlp16", 16, 1024, 15.0, -15.0, 100.0, 1.5);
   s.beam_elevations_deg = linspace(15.0, -15.0, 16);
   return s;
 }
 
 SensorParams SensorParams::os1_128() {
-  SensorParams s;
-  s.name = "os1-128";
-  s.height = 128;
-  s.width = 2048;
-  s.fov_up_deg = 22.5;
-  s.fov_down_deg = -22.5;
+  SensorParams s = spinningSensor("os1-128", 128, 2048, 22.5, -22.5, 120.0, 1.8);
   s.min_range = 0.3;
-  s.max_range = 120.0;
-  s.mount_height = 1.8;
   s.beam_elevations_deg = linspace(22.5, -22.5, 128);
   s.range_noise_std = 0.03;
   // Ouster drivers write 8-bit intensity (0-255); scale it to the [0, 1] of KITTI remission.

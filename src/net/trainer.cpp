@@ -271,8 +271,8 @@ bool Trainer::resume() {
   const bool ended = detail::readHeaderFields(in, kv, path);
   if (!ended || !kv.count("model_bytes") || !kv.count("optim_bytes"))
     throw fileError(path, "truncated checkpoint header");
-  const std::size_t mb = std::stoull(kv["model_bytes"]), ob = std::stoull(kv["optim_bytes"]);
-  const std::size_t eb = kv.count("ema_bytes") ? std::stoull(kv["ema_bytes"]) : 0;
+  const std::size_t mb = detail::countField(kv, "model_bytes", path), ob = detail::countField(kv, "optim_bytes", path);
+  const std::size_t eb = kv.count("ema_bytes") ? detail::countField(kv, "ema_bytes", path) : 0;
   const std::size_t off = static_cast<std::size_t>(in.tellg());
   if (bytes.size() < off + mb + ob + eb) throw fileError(path, "truncated checkpoint");
   LoadedModel m = parseModel(bytes.substr(off, mb), path, classes_.numClasses());
@@ -340,15 +340,24 @@ bool Trainer::resume() {
   // of them (checkpoints written before the time left them carry a 'seconds' line).
   csv_.clear();
   seconds_ = 0;
-  std::ifstream csv(opt_.out_dir + "/log.csv");
+  const std::string csv_path = opt_.out_dir + "/log.csv";
+  std::ifstream csv(csv_path);
   std::string row;
   std::getline(csv, row);
-  while (std::getline(csv, row)) {
-    if (row.empty() || std::stoi(row.substr(0, row.find(','))) > step_) continue;
-    csv_.push_back(row);
-    seconds_ = std::stod(row.substr(row.rfind(',') + 1));
+  try {
+    while (std::getline(csv, row)) {
+      if (row.empty() || std::stoi(row.substr(0, row.find(','))) > step_) continue;
+      csv_.push_back(row);
+      seconds_ = std::stod(row.substr(row.rfind(',') + 1));
+    }
+  } catch (const std::exception&) {
+    throw fileError(csv_path, "malformed row '" + row + "'");
   }
-  if (kv.count("seconds")) seconds_ = std::stod(kv["seconds"]);
+  try {
+    if (kv.count("seconds")) seconds_ = std::stod(kv["seconds"]);
+  } catch (const std::exception&) {
+    throw fileError(path, "header field 'seconds' is not a number: '" + kv["seconds"] + "'");
+  }
   return true;
 }
 

@@ -41,6 +41,8 @@ TEST(Dataset, SequenceListsParse) {
   EXPECT_THROW(parseSequenceList("a,b"), Error);
   EXPECT_THROW(parseSequenceList(""), Error);
   EXPECT_THROW(parseSequenceList("5-2"), Error);
+  EXPECT_THROW(parseSequenceList("99999999999"), Error);  // out of range: still our Error
+  EXPECT_THROW(parseSequenceList("-3"), Error);
 }
 
 TEST(Dataset, ListsScanFilesInAllThreeLayouts) {

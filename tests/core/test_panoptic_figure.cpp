@@ -1,10 +1,13 @@
-// The figure of a labelled scan: the key lists exactly the classes present with their
-// counts, its swatches carry the class colours, the views and the ground-truth comparison.
+// The figures that explain themselves. The figure of a labelled scan: the key lists exactly
+// the classes present with their counts, its swatches carry the class colours, the views and
+// the ground-truth comparison. The range figure: title, captions, axes and keys, in pixels
+// and in its text twin.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "pcl_smac/core/panoptic_figure.h"
+#include "pcl_smac/core/range_figure.h"
 #include "pcl_smac/core/range_projection.h"
 #include "pcl_smac/core/sensor.h"
 #include "test_support.h"
@@ -14,17 +17,11 @@ using namespace pcl_smac;
 namespace {
 
 // A small scene: road all around, vegetation on the left, two cars ahead.
-struct Scene {
-  Cloud cloud;
-  std::vector<std::uint32_t> labels;
-};
+using Scene = pcl_smac_test::LabelledScan;
 
 Scene scene() {
   Scene s;
-  auto add = [&](double r, double az, double el, std::uint32_t label) {
-    s.cloud.push_back(pcl_smac_test::polarPoint(r, az, el));
-    s.labels.push_back(label);
-  };
+  const auto add = [&](double r, double az, double el, std::uint32_t label) { s.add(r, az, el, label); };
   for (int a = 0; a < 720; ++a) add(12.0, a * 0.5 - 180, -8.0, 40);            // road
   for (int a = 0; a < 100; ++a) add(20.0, 60 + a * 0.2, -2.0, 70);            // vegetation
   for (int a = 0; a < 40; ++a) add(15.0, -5 + a * 0.1, -3.0, encodePanoptic(10, 1));  // car 1
@@ -41,6 +38,14 @@ bool hasPixel(const RgbImage& img, const PixelBox& b, Rgb c) {
       if (p[0] == c[0] && p[1] == c[1] && p[2] == c[2]) return true;
     }
   return false;
+}
+
+// Pixels darker than mid-grey in a box: drawn text and lines on the white background.
+std::size_t inkIn(const RgbImage& img, const PixelBox& b) {
+  std::size_t ink = 0;
+  for (int y = b.y0; y < b.y1; ++y)
+    for (int x = b.x0; x < b.x1; ++x) ink += img.rgb[(static_cast<std::size_t>(y) * img.width + x) * 3 + 1] < 128;
+  return ink;
 }
 
 }  // namespace
@@ -114,4 +119,55 @@ TEST(PanopticFigure, RefusesMismatchedSizes) {
   const RangeImage image = RangeProjection(SensorParams::hdl64()).project(s.cloud);
   std::vector<std::uint32_t> short_labels(s.labels.begin(), s.labels.end() - 1);
   EXPECT_THROW(renderPanopticFigure(s.cloud, short_labels, image, classes, {}), Error);
+}
+
+TEST(RangeFigure, DrawsTitleCaptionsAxesAndKeysAndKeepsTheirTexts) {
+  const Scene s = scene();
+  const RangeImage image = RangeProjection(SensorParams::hdl64()).project(s.cloud);
+  const ClassConfig classes = ClassConfig::loadDefault();
+  const std::vector<RangeFigurePanel> panels{
+      {"depth", colorizeRange(image)}, {"class", colorizeRawLabels(image, pixelRawClasses(image, s.labels), classes)}};
+  RangeFigureOptions o;
+  o.title = "scene.bin projected on hdl64";
+  o.row_scale = 3;
+  o.classes = classKey(s.labels, classes);
+  const RangeFigure fig = renderRangeFigure(panels, o);
+  ASSERT_EQ(fig.panels.size(), 2u);
+  for (const PixelBox& b : fig.panels) {
+    EXPECT_EQ(b.x1 - b.x0, 2048);
+    EXPECT_EQ(b.y1 - b.y0, 64 * 3);
+    EXPECT_LE(b.x1, fig.image.width);
+    EXPECT_LE(b.y1, fig.image.height);
+  }
+  EXPECT_GE(fig.panels[1].y0, fig.panels[0].y1);
+  // Text in the title band, in both keys; the class swatches and the depth bar's colours.
+  EXPECT_GT(inkIn(fig.image, fig.title), 30u);
+  EXPECT_GT(inkIn(fig.image, fig.depth_key), 30u);
+  EXPECT_GT(inkIn(fig.image, fig.class_key), 30u);
+  for (const ClassKeyEntry& e : o.classes) EXPECT_TRUE(hasPixel(fig.image, fig.class_key, e.colour)) << e.name;
+  EXPECT_TRUE(hasPixel(fig.image, fig.depth_key, depthColour(0.0f)));
+  EXPECT_TRUE(hasPixel(fig.image, fig.depth_key, depthColour(80.0f)));
+  // The text twin: the title, the captions, the axis labels, the keys with the class counts.
+  const auto has = [&](const std::string& t) { return std::find(fig.texts.begin(), fig.texts.end(), t) != fig.texts.end(); };
+  for (const std::string t : {"scene.bin projected on hdl64", "depth", "class", "row (beam)", "depth [m]", ">= 80", "20",
+                              "azimuth [deg] (0 ahead, positive to the left)", "road 720", "vegetation 100", "car 70"})
+    EXPECT_TRUE(has(t)) << t;
+  EXPECT_FALSE(has("building 0"));
+  // Without classes there is no class key.
+  o.classes.clear();
+  const RangeFigure plain = renderRangeFigure({{"depth", colorizeRange(image)}}, o);
+  EXPECT_EQ(plain.class_key.x1, 0);
+  EXPECT_FALSE(std::find(plain.texts.begin(), plain.texts.end(), "class") != plain.texts.end());
+}
+
+TEST(RangeFigure, RefusesWhatCannotBeDrawn) {
+  const Scene s = scene();
+  const RangeImage image = RangeProjection(SensorParams::hdl64()).project(s.cloud);
+  EXPECT_THROW(pixelRawClasses(image, {1, 2, 3}), Error);  // not one label per point
+  RangeFigureOptions o;
+  EXPECT_THROW(renderRangeFigure({}, o), Error);
+  EXPECT_THROW(renderRangeFigure({{"a", RgbImage(8, 4)}, {"b", RgbImage(9, 4)}}, o), Error);
+  EXPECT_THROW(renderRangeFigure({{"a", RgbImage()}}, o), Error);
+  o.row_scale = 0;
+  EXPECT_THROW(renderRangeFigure({{"a", RgbImage(8, 4)}}, o), Error);
 }

@@ -16,17 +16,11 @@ namespace {
 
 // A small scene on the HDL-64 image: road (raw 40) around the sensor, two cars (raw 10,
 // instances 1 and 2) 7 m apart and a person (raw 30, instance 3) between them.
-struct Scene {
-  Cloud cloud;
-  std::vector<std::uint32_t> labels;
-};
+using Scene = pcl_smac_test::LabelledScan;
 
 Scene smallScene() {
   Scene s;
-  auto add = [&](double r, double az, double el, std::uint32_t label) {
-    s.cloud.push_back(polarPoint(r, az, el));
-    s.labels.push_back(label);
-  };
+  const auto add = [&](double r, double az, double el, std::uint32_t label) { s.add(r, az, el, label); };
   for (double az = -180; az < 180; az += 0.5)
     for (double el = -24; el <= -16; el += 0.8) add(1.73 / std::sin(-el * M_PI / 180.0), az, el, 40);
   // Car surfaces: a patch of the image at 10 m, 20 degrees wide and 8 degrees tall.

@@ -9,6 +9,7 @@
 
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/net/trainer.h"
+#include "test_support.h"
 
 using namespace pcl_smac;
 using namespace pcl_smac::net;
@@ -116,6 +117,45 @@ TEST(Training, ResumeContinuesExactly) {
   ASSERT_EQ(second.csvRows().size(), 4u);
   ASSERT_EQ(straight.csvRows().size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(losses(second.csvRows()[i]), losses(straight.csvRows()[i]));
+}
+
+// A checkpoint or log whose numbers are not numbers is a pcl_smac::Error naming the file,
+// not a std::invalid_argument or std::out_of_range from the standard library.
+TEST(Training, MalformedCheckpointNumbersAreErrorsNamingTheFile) {
+  if (!std::filesystem::exists(kSample + ".bin")) GTEST_SKIP() << "no " << kSample << ".bin";
+  const LabeledScan scan = sampleScan();
+  const auto source = [&](std::uint64_t) { return scan; };
+  const ClassConfig classes = ClassConfig::loadDefault();
+  TrainOptions o = tinyOptions(freshDir("malformed"));
+  o.steps = 2;
+  interruptedAndResumed(o, classes, source, 1);
+  const std::string ckpt = o.out_dir + "/checkpoint.ckpt", log = o.out_dir + "/log.csv";
+  const auto slurp = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const auto spit = [](const std::string& p, const std::string& bytes) {
+    std::ofstream(p, std::ios::binary) << bytes;
+  };
+  const std::string good_ckpt = slurp(ckpt), good_log = slurp(log);
+  const auto resumeError = [&]() {
+    return pcl_smac_test::errorOf([&] { Trainer(o, classes, source, {}).resume(); });
+  };
+  for (const std::string bad : {"12x", "", "-5", "99999999999999999999999"}) {
+    std::string edited = good_ckpt;
+    const auto at = edited.find("model_bytes ") + 12;
+    edited.replace(at, edited.find('\n', at) - at, bad);
+    spit(ckpt, edited);
+    const std::string e = resumeError();
+    EXPECT_NE(e.find(ckpt), std::string::npos) << "model_bytes '" << bad << "': " << e;
+    EXPECT_NE(e.find("model_bytes"), std::string::npos) << e;
+  }
+  spit(ckpt, good_ckpt);
+  spit(log, good_log + "x,1,2\n");
+  const std::string e = resumeError();
+  EXPECT_NE(e.find(log), std::string::npos) << e;
+  spit(log, good_log);
+  EXPECT_EQ(resumeError(), "");
 }
 
 // The moving average of the weights: a copy at ema_start, then ema = d ema + (1 - d) w

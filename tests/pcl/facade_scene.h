@@ -10,17 +10,12 @@
 
 namespace facade_test {
 
-struct Scene {
-  pcl_smac::Cloud cloud;
-  std::vector<std::uint32_t> labels;
-};
+using Scene = pcl_smac_test::LabelledScan;
 
 inline Scene smallScene() {
-  using pcl_smac_test::polarPoint;
   Scene s;
-  auto add = [&](double r, double az, double el, std::uint32_t label) {
-    s.cloud.push_back(polarPoint(r, az, el, static_cast<float>(0.1 + 0.001 * static_cast<double>(s.cloud.size() % 800))));
-    s.labels.push_back(label);
+  const auto add = [&](double r, double az, double el, std::uint32_t label) {
+    s.add(r, az, el, label, static_cast<float>(0.1 + 0.001 * static_cast<double>(s.cloud.size() % 800)));
   };
   for (double az = -180; az < 180; az += 0.5)
     for (double el = -24; el <= -16; el += 0.8) add(1.73 / std::sin(-el * M_PI / 180.0), az, el, 40);

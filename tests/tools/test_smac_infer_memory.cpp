@@ -20,8 +20,8 @@ using pcl_smac_test::ScratchDir;
 
 namespace {
 
-const std::string kTrain = std::string(PCL_SMAC_TOOLS_DIR) + "/smac_train";
-const std::string kInfer = std::string(PCL_SMAC_TOOLS_DIR) + "/../examples/smac_infer";
+const std::string kTrain = pcl_smac_test::toolPath("smac_train");
+const std::string kInfer = pcl_smac_test::toolPath("smac_infer", true);
 
 void writeDataset(const std::string& root, int scans) {
   fs::create_directories(root + "/sequences/08/velodyne");

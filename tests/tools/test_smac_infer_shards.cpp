@@ -20,8 +20,8 @@ using pcl_smac_test::ScratchDir;
 
 namespace {
 
-const std::string kInfer = std::string(PCL_SMAC_TOOLS_DIR) + "/../examples/smac_infer";
-const std::string kSimulate = std::string(PCL_SMAC_TOOLS_DIR) + "/smac_simulate";
+const std::string kInfer = pcl_smac_test::toolPath("smac_infer", true);
+const std::string kSimulate = pcl_smac_test::toolPath("smac_simulate");
 
 /// Relative path -> bytes of every file under `root`.
 std::map<std::string, std::string> filesUnder(const std::string& root) {

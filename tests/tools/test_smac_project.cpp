@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -34,7 +35,16 @@ TEST(SmacProject, WritesAPngAndReportsCounts) {
   char sig[8];
   png.read(sig, 8);
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
-  EXPECT_EQ(dir.entryCount(), 3u);  // no temporary left
+  // The figure's text twin and class key: every class of the scan with the count printed.
+  std::ifstream text(dir.file("s_text.txt"));
+  const std::string texts(std::istreambuf_iterator<char>(text), {});
+  for (const std::string t : {"depth", "depth [m]", "row (beam)", "road 500"})
+    EXPECT_NE(texts.find(t + "\n"), std::string::npos) << t << " in\n" << texts;
+  std::ifstream key(dir.file("s_key.csv"));
+  const std::string csv(std::istreambuf_iterator<char>(key), {});
+  EXPECT_EQ(csv, "raw_id,class,r,g,b,points,instances,truth_points\n40,road,255,0,255,500,0,0\n");
+  EXPECT_NE(r.output.find("road                 500"), std::string::npos) << r.output;
+  EXPECT_EQ(dir.entryCount(), 5u);  // s.bin, s.label and the three outputs; no temporary left
 }
 
 TEST(SmacProject, BadInputsFailCleanly) {

@@ -2,6 +2,8 @@
 // the three layouts read at once, the range-image statistics of the real scans (which do
 // not depend on the simulator), the realism checks and the range-image PNG.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 
 #include <gtest/gtest.h>
@@ -40,6 +42,12 @@ TEST(SmacSimReport, RealScansOfThreeLayoutsNextToSimulatedOnes) {
   EXPECT_NE(r.output.find("remission TV distance, terrain"), std::string::npos);
   ASSERT_TRUE(fs::exists(png));
   EXPECT_GT(fs::file_size(png), 1000u);
+  // The PNG's text twin: its title, both captions, the axes and the depth key.
+  std::ifstream text(dir.file("range_text.txt"));
+  const std::string texts(std::istreambuf_iterator<char>(text), {});
+  for (const std::string t : {"range images projected on hdl64: a real scan above a simulated one",
+                              "real: the first scan of --real", "simulated: hdl64, seed 1", "row (beam)", "depth [m]"})
+    EXPECT_NE(texts.find(t + "\n"), std::string::npos) << t << " in\n" << texts;
   EXPECT_TRUE(fs::exists(report));
 }
 

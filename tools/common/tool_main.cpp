@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <new>
 
 #include <boost/program_options/errors.hpp>
@@ -34,6 +35,11 @@ int runTool(const char* tool_name, const std::function<int()>& body) {
     std::fprintf(stderr, "%s: error: %s\n", tool_name, e.what());
     return 1;
   }
+}
+
+std::string withSuffix(const std::string& path, const std::string& suffix) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
 }
 
 void refuseOverwrite(const std::string& input, const std::string& output) {

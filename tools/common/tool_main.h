@@ -17,6 +17,9 @@ struct UsageError {
 /// std::exception. Prints "<tool>: error: <message>" and returns the exit code.
 int runTool(const char* tool_name, const std::function<int()>& body);
 
+/// `path` with its extension replaced by `suffix` ("out.pcd", "_key.csv" -> "out_key.csv").
+std::string withSuffix(const std::string& path, const std::string& suffix);
+
 /// Throws pcl_smac::Error when `output` names the same file as `input`.
 void refuseOverwrite(const std::string& input, const std::string& output);
 

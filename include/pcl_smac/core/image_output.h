@@ -27,8 +27,14 @@ struct RgbImage {
   }
 };
 
+/// The colour of depth `d` metres in colorizeRange (near = bright; `max_range` and beyond share one).
+Rgb depthColour(float d, float max_range = 80.0f);
 /// Depth of each pixel through a perceptual colour map (near = bright); empty = black.
 RgbImage colorizeRange(const RangeImage& image, float max_range = 80.0f);
+/// The raw semantic id of the point in each pixel (the lower 16 bits of its label), -1 where
+/// the pixel is empty: colorizeRawLabels' input. Throws pcl_smac::Error when `labels` is not
+/// one label per point of the projected scan.
+std::vector<int> pixelRawClasses(const RangeImage& image, const std::vector<std::uint32_t>& labels);
 /// Class colours (the YAML's color_map) of per-pixel raw semantic ids; -1 = black.
 RgbImage colorizeRawLabels(const RangeImage& image, const std::vector<int>& pixel_raw_ids,
                            const ClassConfig& config);
