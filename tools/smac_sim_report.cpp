@@ -161,6 +161,16 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
     o << "| " << name << " | " << fmt("%.4f", dr[b].rate()) << " | " << fmt("%.4f", ds[b].rate()) << " | "
       << dr[b].returned << " | " << ds[b].returned << " |\n";
   }
+  o << "\nRay drop per train class (labelled scans, all ranges; a dropped run counts for its nearer neighbour's class):\n\n"
+    << "| class | real drop | simulated drop | real returned | simulated returned |\n|---|---|---|---|---|\n";
+  const auto &cr = real.classRayDrop(), &cs = simu.classRayDrop();
+  for (int t = 0; t < config.numClasses(); ++t) {
+    const auto ri = cr.find(t), si = cs.find(t);
+    if (ri == cr.end() && si == cs.end()) continue;
+    const sim::RayDropBin a = ri == cr.end() ? sim::RayDropBin{} : ri->second, b = si == cs.end() ? sim::RayDropBin{} : si->second;
+    o << "| " << config.trainName(t) << " | " << (a.returned ? fmt("%.4f", a.rate()) : std::string("-")) << " | "
+      << (b.returned ? fmt("%.4f", b.rate()) : std::string("-")) << " | " << a.returned << " | " << b.returned << " |\n";
+  }
   return o.str();
 }
 

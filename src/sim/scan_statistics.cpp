@@ -142,7 +142,9 @@ void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32
   RangeImage image = projection_.project(cloud);
   for (int r = 0; r < image.height; ++r)
     for (int c = 0; c < image.width; ++c) row_occupied_[static_cast<std::size_t>(r)] += image.occupied(r, c);
-  addRayDrop(image);
+  std::vector<int> point_train(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) point_train[i] = config.toTrain(semanticOf(labels[i]));
+  addRayDrop(image, point_train);
 
   const std::vector<LaserRun> runs = splitLaserRuns(cloud);
   if (runs.size() == static_cast<std::size_t>(options_.lasers)) {
@@ -177,10 +179,15 @@ void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32
   labelled_scans_ += !labels.empty();
 }
 
-void RangeImageStatistics::addRayDrop(const RangeImage& image) {
+void RangeImageStatistics::addRayDrop(const RangeImage& image, const std::vector<int>& point_train) {
   const double last = static_cast<double>(ray_drop_.size() - 1);
   auto bin = [&](double range) -> RayDropBin& {
     return ray_drop_[static_cast<std::size_t>(std::clamp(std::floor(range / options_.drop_bin_width), 0.0, last))];
+  };
+  // The train class of a pixel's point, -1 for an unlabelled scan.
+  auto trainAt = [&](int row, int col) {
+    const std::int32_t p = image.pixel_point[image.index(row, col)];
+    return p >= 0 && static_cast<std::size_t>(p) < point_train.size() ? point_train[static_cast<std::size_t>(p)] : -1;
   };
   std::vector<int> valid;
   for (int r = 0; r < image.height; ++r) {
@@ -190,6 +197,8 @@ void RangeImageStatistics::addRayDrop(const RangeImage& image) {
     for (std::size_t k = 0; k < valid.size(); ++k) {
       const double r1 = image.range[image.index(r, valid[k])];
       ++bin(r1).returned;
+      const int t1 = trainAt(r, valid[k]);
+      if (t1 >= 0) ++class_ray_drop_[t1].returned;
       // The next valid pixel of the row, cyclically (the image wraps in azimuth).
       const int next = k + 1 < valid.size() ? valid[k + 1] : valid.front() + image.width;
       const int gap = next - valid[k] - 1;
@@ -197,6 +206,8 @@ void RangeImageStatistics::addRayDrop(const RangeImage& image) {
       const double r2 = image.range[image.index(r, next % image.width)];
       if (std::abs(r1 - r2) > options_.drop_range_tolerance * std::max(r1, r2)) continue;
       bin(0.5 * (r1 + r2)).dropped += static_cast<std::size_t>(gap);
+      const int t = r1 <= r2 ? t1 : trainAt(r, next % image.width);
+      if (t >= 0) class_ray_drop_[t].dropped += static_cast<std::size_t>(gap);
     }
   }
 }

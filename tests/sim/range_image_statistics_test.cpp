@@ -112,6 +112,34 @@ TEST(RangeImageStatistics, RayDropCountsShortGapsOnOneSurface) {
   EXPECT_DOUBLE_EQ(drop[1].rate(), 1.0 / 35.0);
 }
 
+TEST(RangeImageStatistics, RayDropPerClassCountsForTheNearerNeighbour) {
+  const SensorParams s = smallSensor();
+  const ClassConfig config = ClassConfig::loadDefault();
+  // Row 2: road (40) at 15 m in columns 0-9, building (50) at 15.3 m in columns 10-63, with
+  // one dropped ray inside the road (column 4) and one at the boundary (column 10, between
+  // road at 15 m and building at 15.3 m: it counts for the nearer road).
+  Cloud c;
+  std::vector<std::uint32_t> labels;
+  for (int col = 0; col < s.width; ++col) {
+    if (col == 4 || col == 10) continue;
+    const bool road = col < 10;
+    c.push_back(polarPoint(road ? 15.0 : 15.3, columnCentre(s, col), rowCentre(s, 2)));
+    labels.push_back(encodePanoptic(road ? 40 : 50, 0));
+  }
+  RangeImageStatistics stats(s);
+  stats.add(c, labels, config);
+  stats.add(c, {}, config);  // unlabelled: counts in the range bins only
+  const auto& by_class = stats.classRayDrop();
+  const int road = config.toTrain(40), building = config.toTrain(50);
+  ASSERT_EQ(by_class.count(road), 1u);
+  ASSERT_EQ(by_class.count(building), 1u);
+  EXPECT_EQ(by_class.at(road).returned, 9u);
+  EXPECT_EQ(by_class.at(road).dropped, 2u);
+  EXPECT_EQ(by_class.at(building).returned, 53u);
+  EXPECT_EQ(by_class.at(building).dropped, 0u);
+  EXPECT_EQ(stats.rayDrop()[1].dropped, 4u);
+}
+
 TEST(Histogram, QuantisedValuesLandInTheirOwnBin) {
   Histogram h(0.01, 100);
   for (int k = 0; k <= 100; ++k) h.add(static_cast<float>(k / 100.0));  // float rounding either way

@@ -167,9 +167,12 @@ class RangeImageStatistics {
   /// Share of zero returns per train id.
   std::map<int, double> zeroRemissionShare() const;
   const std::vector<RayDropBin>& rayDrop() const { return ray_drop_; }
+  /// Ray drop per train id of labelled scans, all ranges: a dropped run counts for the class
+  /// of its nearer neighbour, a returned ray for its own class.
+  const std::map<int, RayDropBin>& classRayDrop() const { return class_ray_drop_; }
 
  private:
-  void addRayDrop(const RangeImage& image);
+  void addRayDrop(const RangeImage& image, const std::vector<int>& point_train);
   RangeProjection projection_;
   RangeImageStatisticsOptions options_;
   std::size_t scans_ = 0, labelled_scans_ = 0, laser_scans_ = 0;
@@ -181,6 +184,7 @@ class RangeImageStatistics {
   std::map<int, Histogram> class_remission_;
   std::map<int, std::size_t> class_zero_;
   std::vector<RayDropBin> ray_drop_;
+  std::map<int, RayDropBin> class_ray_drop_;
 };
 
 /// The thresholds of the realism report (simulated against real).
