@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/sim/random.h"
@@ -34,6 +35,18 @@ struct RayRandom {
 // angle (KITTI remission is calibrated and nearly flat in angle; grazing hits are darker).
 float apparentReflectivity(float albedo, float cos_incidence) { return albedo * (0.55f + 0.45f * cos_incidence); }
 
+
+// The remission transfer of a raw class. A moving road user is made of the same materials
+// as a parked one (SemanticKITTI only splits them by motion), so a moving class without a
+// table of its own takes its static counterpart's.
+const RemissionTransfer* remissionTransferOf(const SensorParams& sensor, std::uint16_t semantic) {
+  static constexpr std::pair<std::uint16_t, std::uint16_t> kStaticOf[] = {
+      {252, 10}, {253, 31}, {254, 30}, {255, 32}, {256, 16}, {257, 13}, {258, 18}, {259, 20}};
+  auto it = sensor.remission_transfer.find(semantic);
+  for (const auto& [moving, parked] : kStaticOf)
+    if (it == sensor.remission_transfer.end() && semantic == moving) it = sensor.remission_transfer.find(parked);
+  return it == sensor.remission_transfer.end() ? nullptr : &it->second;
+}
 
 // Pose steps over a sweep with fitted lasers (their firing times do not fall on image columns).
 constexpr int kPoseSteps = 4096;
@@ -203,8 +216,8 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
       const float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
       if (range < min_range || range > max_range) continue;
       float remission = reflectivity * (1.0f + 0.15f * rnd.normal(2)) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
-      if (const auto t = sensor.remission_transfer.find(tag.semantic); t != sensor.remission_transfer.end())
-        remission = static_cast<float>(t->second.apply(remission));
+      if (const RemissionTransfer* t = remissionTransferOf(sensor, tag.semantic))
+        remission = static_cast<float>(t->apply(remission));
       remission = std::round(std::clamp(remission, 0.0f, 1.0f) * 100.0f) / 100.0f;  // KITTI stores 0.01 steps
       Eigen::Vector3f q = fire.origin + fire.direction * range;
       if (deskew) q = reference_inverse * (poseAt(fire) * q);
