@@ -207,10 +207,12 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
       const float cos_inc = std::abs(hit.normal.dot(rays[k].direction));
       const float reflectivity = apparentReflectivity(tag.albedo, cos_inc);
       // Weak returns fade out with range: the HDL-64E reaches ~120 m at 80 % reflectivity
-      // and ~50 m at 10 %; the received power falls with the square of the range.
+      // and ~50 m at 10 %; the received power falls with the square of the range. The
+      // detection threshold is sharp (a few percent of the reach): a surface far out returns
+      // or not as a whole, it is not speckled with lost rays.
       const float reach = max_range * std::sqrt(std::max(reflectivity, 1e-3f) / 0.8f);
-      if (hit.distance > 0.6f * reach) {
-        const float p_detect = 1.0f / (1.0f + std::exp((hit.distance - reach) / (0.12f * reach)));
+      if (hit.distance > 0.75f * reach) {
+        const float p_detect = 1.0f / (1.0f + std::exp((hit.distance - reach) / (0.05f * reach)));
         if (rnd.uniform(0, 2) > p_detect) continue;
       }
       const float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
