@@ -7,6 +7,8 @@
 #include "pcl_smac/sim/scene.h"
 #include "pcl_smac/sim/thing_models.h"
 
+#include "backdrop.h"
+
 namespace pcl_smac::sim {
 namespace {
 
@@ -46,7 +48,7 @@ bool overlaps(const Footprint& a, const Footprint& b) {
 class SceneBuilder {
  public:
   SceneBuilder(const SceneParams& params, std::uint64_t seed, double ego_speed, double ego_travel, Scene& scene)
-      : p_(params), rng_(seed), scene_(scene), m_(scene.static_mesh), ego_travel_(static_cast<float>(ego_travel)) {
+      : p_(params), seed_(seed), rng_(seed), scene_(scene), m_(scene.static_mesh), ego_travel_(static_cast<float>(ego_travel)) {
     scene_.ego_speed = static_cast<float>(ego_speed);
   }
 
@@ -70,6 +72,7 @@ class SceneBuilder {
       for (int side = 0; side < 2; ++side) pedestrians(r, side);
     }
     for (int r = 1; r < static_cast<int>(scene_.roads.size()); ++r) intersectionTraffic(r);
+    if (p_.backdrop) backdrop();
     scene_.thing_count = next_instance_ - 1;
   }
 
@@ -362,6 +365,20 @@ class SceneBuilder {
         }
       }
     }
+  }
+
+  // The town behind the frontage of every street (backdrop.h), last and from its own
+  // stream of draws: it fills what the rest left free and leaves the rest of the scene as it
+  // would be without it.
+  void backdrop() {
+    Rng rng(mix64(seed_ ^ 0xBAC4D709ull));
+    BackdropSite site;
+    site.claim = [this](const V2& centre, const V2& half, float yaw) {
+      const Footprint f{centre, half, yaw};
+      return footprintClear(f, 0.5f) && reserve(f);
+    };
+    site.ground = [this](const V2& q) { return groundZ(q); };
+    for (const Road& road : scene_.roads) addBackdrop(road, site, rng, m_);
   }
 
   // Where a street ends, a block of buildings (or a wood) across it closes the view, as
@@ -927,6 +944,7 @@ class SceneBuilder {
   }
 
   const SceneParams& p_;
+  std::uint64_t seed_;
   Rng rng_;
   Scene& scene_;
   TriangleMesh& m_;

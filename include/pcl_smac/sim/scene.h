@@ -27,6 +27,9 @@ struct SceneParams {
   double intersection_probability = 0.45;  ///< Chance of a crossing street near the ego.
   double curve_probability = 0.3;      ///< Chance that the ego's street is curved.
   double extent = 110.0;               ///< Metres of street generated on each side of the ego.
+  /// Blocks and groves 30-50 m behind the frontage of every street (the town behind the first
+  /// row), added last: without it the rest of the scene is the same.
+  bool backdrop = true;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
 };
