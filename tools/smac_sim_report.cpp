@@ -1,7 +1,8 @@
 // smac_sim_report: the simulator's realism report. Computes the same statistics (per-class
 // point fractions, points per scan, range histogram, things per scan and their point
 // counts, mean remission; the range image's fill per row, the lasers' elevations, remission
-// distributions per class, ray drop by range) for real scans and for simulated ones, prints
+// distributions per class, ray drop by range and by class; per class the height profile,
+// local surface orientation and roughness) for real scans and for simulated ones, prints
 // them side by side as Markdown tables (docs/simulator.md quotes them), checks the realism
 // thresholds (PASS / FAIL lines) and renders a real and a simulated range image.
 #include <atomic>
@@ -24,6 +25,7 @@
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/sim/scan_statistics.h"
+#include "pcl_smac/sim/shape_statistics.h"
 #include "pcl_smac/sim/simulator.h"
 
 namespace po = boost::program_options;
@@ -174,6 +176,36 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
   return o.str();
 }
 
+std::string shapeReport(const sim::ClassShapeStatistics& real, const sim::ClassShapeStatistics& simu,
+                        const ClassConfig& config) {
+  std::ostringstream o;
+  const sim::ShapeStatisticsOptions& opt = real.options();
+  o << "\nShape per train class (labelled scans): height above the nominal ground (" << opt.height_bin
+    << " m bins), |n_z| of the local plane of each pixel's 3 x 3 neighbours on the same surface (" << opt.verticality_bin
+    << " bins; 1 horizontal, 0 vertical) and the neighbours' RMS distance from it (roughness, " << opt.roughness_bin
+    << " m bins): total-variation distance and medians, real / simulated:\n\n"
+    << "| class | height TV | height median (m) | height q90 (m) | n_z TV | n_z median | roughness TV | roughness median (m) |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  auto pair = [](const char* f, const std::optional<double>& a, const std::optional<double>& b) {
+    return optionalFmt(f, a) + " / " + optionalFmt(f, b);
+  };
+  for (int t = 0; t < config.numClasses(); ++t) {
+    if (config.isIgnored(t)) continue;
+    const auto ri = real.classes().find(t), si = simu.classes().find(t);
+    if (ri == real.classes().end() || si == simu.classes().end()) continue;
+    const auto &a = ri->second, &b = si->second;
+    const double h0 = opt.height_min;
+    o << "| " << config.trainName(t) << " | " << optionalFmt("%.3f", sim::totalVariation(a.height, b.height)) << " | "
+      << pair("%.2f", sim::histogramQuantile(a.height, 0.5, h0), sim::histogramQuantile(b.height, 0.5, h0)) << " | "
+      << pair("%.2f", sim::histogramQuantile(a.height, 0.9, h0), sim::histogramQuantile(b.height, 0.9, h0)) << " | "
+      << optionalFmt("%.3f", sim::totalVariation(a.verticality, b.verticality)) << " | "
+      << pair("%.2f", sim::histogramQuantile(a.verticality, 0.5), sim::histogramQuantile(b.verticality, 0.5)) << " | "
+      << optionalFmt("%.3f", sim::totalVariation(a.roughness, b.roughness)) << " | "
+      << pair("%.3f", sim::histogramQuantile(a.roughness, 0.5), sim::histogramQuantile(b.roughness, 0.5)) << " |\n";
+  }
+  return o.str();
+}
+
 std::string checksReport(const std::vector<sim::RealismCheck>& checks) {
   std::ostringstream o;
   o << "\n## Realism checks (simulated against real)\n\n```\n";
@@ -221,6 +253,7 @@ int main(int argc, char** argv) {
     const SensorParams projection = projection_name.empty() ? sensor : SensorParams::fromNameOrFile(projection_name);
     sim::ScanStatistics real, simu;
     sim::RangeImageStatistics real_image(projection), simu_image(projection);
+    sim::ClassShapeStatistics real_shape(projection), simu_shape(projection);
     for (const std::string& root : real_roots)
       for (const ScanFile& file : listScanFiles(root)) {
         for (const std::string& output : {out, png})
@@ -236,6 +269,7 @@ int main(int argc, char** argv) {
           real.add(cloud, labels, config);
         }
         real_image.add(cloud, labels, config);
+        real_shape.add(cloud, labels, config);
       }
     sim::SimulatorParams params;
     params.sensor = sensor;
@@ -258,8 +292,10 @@ int main(int argc, char** argv) {
     for (const auto& s : results) {
       simu.add(s.cloud, s.labels, config);
       simu_image.add(s.cloud, s.labels, config);
+      simu_shape.add(s.cloud, s.labels, config);
     }
-    std::string text = report(real, simu, config, "real", "simulated") + rangeImageReport(real_image, simu_image, config);
+    std::string text = report(real, simu, config, "real", "simulated") + rangeImageReport(real_image, simu_image, config) +
+                       shapeReport(real_shape, simu_shape, config);
     if (real_image.scans() > 0) text += checksReport(sim::checkRealism(real_image, simu_image, config));
     std::cout << text;
     if (!png.empty()) writeRangeImages(png, real_image, simu_image);

@@ -1,0 +1,68 @@
+// ClassShapeStatistics on clouds whose shapes are known: a flat road and a vertical wall.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "pcl_smac/core/error.h"
+#include "pcl_smac/core/labels.h"
+#include "pcl_smac/sim/shape_statistics.h"
+#include "test_support.h"
+
+namespace pcl_smac::sim {
+namespace {
+
+using pcl_smac_test::polarPoint;
+
+// Road (40) on the ground plane below the horizon out to 40 m, and a cylindrical facade
+// (building, 50) of radius 12 m from the ground to 6 m: one point per pixel centre of the
+// HDL-64E image.
+void roadAndFacade(const SensorParams& s, Cloud& cloud, std::vector<std::uint32_t>& labels) {
+  for (int r = 0; r < s.height; ++r)
+    for (int c = 0; c < s.width; ++c) {
+      const double el = s.fov_up_deg - (r + 0.5) * (s.fov_up_deg - s.fov_down_deg) / s.height;
+      const double az = -((c + 0.5) / s.width * 2.0 - 1.0) * 180.0;
+      const double t = std::tan(el * M_PI / 180.0);
+      const double ground = t < 0.0 ? -s.mount_height / t : 1e9;  // horizontal distance to the ground
+      if (ground < 12.0) {
+        cloud.push_back(polarPoint(ground / std::cos(el * M_PI / 180.0), az, el));
+        labels.push_back(encodePanoptic(40, 0));
+      } else if (12.0 * t + s.mount_height < 6.0) {
+        cloud.push_back(polarPoint(12.0 / std::cos(el * M_PI / 180.0), az, el));
+        labels.push_back(encodePanoptic(50, 0));
+      }
+    }
+}
+
+TEST(ClassShapeStatistics, RoadIsFlatAndLowAndAFacadeIsVertical) {
+  const SensorParams s = SensorParams::hdl64();
+  const ClassConfig config = ClassConfig::loadDefault();
+  Cloud cloud;
+  std::vector<std::uint32_t> labels;
+  roadAndFacade(s, cloud, labels);
+  ClassShapeStatistics stats(s);
+  stats.add(cloud, labels, config);
+  stats.add(cloud, {}, config);  // unlabelled: nothing
+  const auto& road = stats.classes().at(config.toTrain(40));
+  const auto& wall = stats.classes().at(config.toTrain(50));
+  const double h0 = stats.options().height_min;
+  EXPECT_NEAR(*histogramQuantile(road.height, 0.5, h0), 0.0, 1e-9);  // the bin centred on the ground
+  EXPECT_GT(*histogramQuantile(road.verticality, 0.1), 0.95);
+  EXPECT_LT(*histogramQuantile(road.roughness, 0.9), 0.005);
+  EXPECT_LT(*histogramQuantile(wall.verticality, 0.9), 0.05);
+  EXPECT_LT(*histogramQuantile(wall.roughness, 0.9), 0.005);
+  const double wall_median = *histogramQuantile(wall.height, 0.5, h0);
+  EXPECT_GT(wall_median, 0.5);  // the beams see the facade from the ground to 2.4 m
+  EXPECT_LT(wall_median, 2.0);
+  EXPECT_EQ(road.height.total() + wall.height.total(), cloud.size());
+  // The same cloud twice has the same shape: TV distance 0; a road against a wall: far apart.
+  ClassShapeStatistics again(s);
+  again.add(cloud, labels, config);
+  EXPECT_DOUBLE_EQ(*totalVariation(road.verticality, again.classes().at(config.toTrain(40)).verticality), 0.0);
+  EXPECT_GT(*totalVariation(road.verticality, wall.verticality), 0.9);
+  labels.pop_back();
+  EXPECT_THROW(stats.add(cloud, labels, config), Error);
+  EXPECT_FALSE(histogramQuantile(Histogram(0.1, 10), 0.5));
+}
+
+}  // namespace
+}  // namespace pcl_smac::sim
