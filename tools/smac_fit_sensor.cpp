@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
     sensor.name = name;
     sensor.lasers.clear();
     sensor.remission_transfer.clear();
+    // The fitted per-laser and per-sector drop carry every loss the real scans show; a uniform
+    // random dropout on top would lose returns the real sensor keeps (docs/simulator.md).
+    sensor.dropout_rate = 0.0;
 
     // Real scans: every root's files; labelled roots also give per-class remission.
     std::vector<Cloud> clouds;
