@@ -1,7 +1,8 @@
 // smac_sim_report: the simulator's realism report. Computes the same statistics (per-class
 // point fractions, points per scan, range histogram, things per scan and their point
 // counts, mean remission; the range image's fill per row, the lasers' elevations, remission
-// distributions per class, ray drop by range) for real scans and for simulated ones, prints
+// distributions per class, ray drop by range and by class; per class the height profile,
+// local surface orientation and roughness) for real scans and for simulated ones, prints
 // them side by side as Markdown tables (docs/simulator.md quotes them), checks the realism
 // thresholds (PASS / FAIL lines) and renders a real and a simulated range image.
 #include <atomic>
@@ -25,6 +26,7 @@
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/core/range_figure.h"
 #include "pcl_smac/sim/scan_statistics.h"
+#include "pcl_smac/sim/shape_statistics.h"
 #include "pcl_smac/sim/simulator.h"
 
 namespace po = boost::program_options;
@@ -162,6 +164,46 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
     o << "| " << name << " | " << fmt("%.4f", dr[b].rate()) << " | " << fmt("%.4f", ds[b].rate()) << " | "
       << dr[b].returned << " | " << ds[b].returned << " |\n";
   }
+  o << "\nRay drop per train class (labelled scans, all ranges; a dropped run counts for its nearer neighbour's class):\n\n"
+    << "| class | real drop | simulated drop | real returned | simulated returned |\n|---|---|---|---|---|\n";
+  const auto &cr = real.classRayDrop(), &cs = simu.classRayDrop();
+  for (int t = 0; t < config.numClasses(); ++t) {
+    const auto ri = cr.find(t), si = cs.find(t);
+    if (ri == cr.end() && si == cs.end()) continue;
+    const sim::RayDropBin a = ri == cr.end() ? sim::RayDropBin{} : ri->second, b = si == cs.end() ? sim::RayDropBin{} : si->second;
+    o << "| " << config.trainName(t) << " | " << (a.returned ? fmt("%.4f", a.rate()) : std::string("-")) << " | "
+      << (b.returned ? fmt("%.4f", b.rate()) : std::string("-")) << " | " << a.returned << " | " << b.returned << " |\n";
+  }
+  return o.str();
+}
+
+std::string shapeReport(const sim::ClassShapeStatistics& real, const sim::ClassShapeStatistics& simu,
+                        const ClassConfig& config) {
+  std::ostringstream o;
+  const sim::ShapeStatisticsOptions& opt = real.options();
+  o << "\nShape per train class (labelled scans): height above the nominal ground (" << opt.height_bin
+    << " m bins), |n_z| of the local plane of each pixel's 3 x 3 neighbours on the same surface (" << opt.verticality_bin
+    << " bins; 1 horizontal, 0 vertical) and the neighbours' RMS distance from it (roughness, " << opt.roughness_bin
+    << " m bins): total-variation distance and medians, real / simulated:\n\n"
+    << "| class | height TV | height median (m) | height q90 (m) | n_z TV | n_z median | roughness TV | roughness median (m) |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  auto pair = [](const char* f, const std::optional<double>& a, const std::optional<double>& b) {
+    return optionalFmt(f, a) + " / " + optionalFmt(f, b);
+  };
+  for (int t = 0; t < config.numClasses(); ++t) {
+    if (config.isIgnored(t)) continue;
+    const auto ri = real.classes().find(t), si = simu.classes().find(t);
+    if (ri == real.classes().end() || si == simu.classes().end()) continue;
+    const auto &a = ri->second, &b = si->second;
+    const double h0 = opt.height_min;
+    o << "| " << config.trainName(t) << " | " << optionalFmt("%.3f", sim::totalVariation(a.height, b.height)) << " | "
+      << pair("%.2f", sim::histogramQuantile(a.height, 0.5, h0), sim::histogramQuantile(b.height, 0.5, h0)) << " | "
+      << pair("%.2f", sim::histogramQuantile(a.height, 0.9, h0), sim::histogramQuantile(b.height, 0.9, h0)) << " | "
+      << optionalFmt("%.3f", sim::totalVariation(a.verticality, b.verticality)) << " | "
+      << pair("%.2f", sim::histogramQuantile(a.verticality, 0.5), sim::histogramQuantile(b.verticality, 0.5)) << " | "
+      << optionalFmt("%.3f", sim::totalVariation(a.roughness, b.roughness)) << " | "
+      << pair("%.3f", sim::histogramQuantile(a.roughness, 0.5), sim::histogramQuantile(b.roughness, 0.5)) << " |\n";
+  }
   return o.str();
 }
 
@@ -216,6 +258,7 @@ int main(int argc, char** argv) {
     const SensorParams projection = projection_name.empty() ? sensor : SensorParams::fromNameOrFile(projection_name);
     sim::ScanStatistics real, simu;
     sim::RangeImageStatistics real_image(projection), simu_image(projection);
+    sim::ClassShapeStatistics real_shape(projection), simu_shape(projection);
     for (const std::string& root : real_roots)
       for (const ScanFile& file : listScanFiles(root)) {
         for (const std::string& output : {out, png, png.empty() ? png : tools::withSuffix(png, "_text.txt")})
@@ -231,6 +274,7 @@ int main(int argc, char** argv) {
           real.add(cloud, labels, config);
         }
         real_image.add(cloud, labels, config);
+        real_shape.add(cloud, labels, config);
       }
     sim::SimulatorParams params;
     params.sensor = sensor;
@@ -253,8 +297,10 @@ int main(int argc, char** argv) {
     for (const auto& s : results) {
       simu.add(s.cloud, s.labels, config);
       simu_image.add(s.cloud, s.labels, config);
+      simu_shape.add(s.cloud, s.labels, config);
     }
-    std::string text = report(real, simu, config, "real", "simulated") + rangeImageReport(real_image, simu_image, config);
+    std::string text = report(real, simu, config, "real", "simulated") + rangeImageReport(real_image, simu_image, config) +
+                       shapeReport(real_shape, simu_shape, config);
     if (real_image.scans() > 0) text += checksReport(sim::checkRealism(real_image, simu_image, config));
     std::cout << text;
     if (!png.empty()) writeRangeImages(png, real_image, simu_image, sensor_name, seed);
