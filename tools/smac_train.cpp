@@ -76,7 +76,7 @@ std::shared_ptr<net::ProcessGroup> joinGroup(const tools::GroupOptions& g) {
 int main(int argc, char** argv) {
   return tools::runTool("smac_train", [&]() {
     net::TrainOptions o;
-    std::string out, kitti, preset, shape, sensor_name, config_path, real_dir, init;
+    std::string out, kitti, preset, shape, sensor_name, config_path, real_dir, init, precision;
     std::vector<std::string> finetune;
     int val_scans = 20, width = 0;
     double sim_share = 0.5;
@@ -108,6 +108,9 @@ int main(int argc, char** argv) {
         ("ema-start", po::value(&o.ema_start)->default_value(0), "first step of the weight average")
         ("seed", po::value(&o.seed)->default_value(1), "seed of initialisation, scan order, augmentation and crops")
         ("threads", po::value(&o.threads)->default_value(2), "LibTorch threads")
+        ("precision", po::value(&precision)->default_value("float32"),
+         "arithmetic of the training: float32, or float64 (slower; for checking that N processes train "
+         "as one). Model files are float32 either way")
         ("preset", po::value(&preset)->default_value("cpu"), "network preset: cpu (shipped) or paper")
         ("width", po::value(&width)->default_value(0), "override the base width of the preset")
         ("clsa-shape", po::value(&shape)->default_value("cross"), "cross, diamond, square, square-dilated")
@@ -131,6 +134,10 @@ int main(int argc, char** argv) {
     if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
       throw fileError(out, "exists and is not a directory; --out names the run directory");
     o.out_dir = out;
+    if (precision == "float64")
+      o.precision = torch::kDouble;
+    else if (precision != "float32")
+      throw tools::UsageError{"--precision is float32 or float64, not '" + precision + "'"};
     if (!(*vm)["bfs-radius"].defaulted()) o.bfs_radius_by_class.clear();  // one radius asked for
     o.net = net::NetConfig::preset(preset);
     if (width > 0) o.net.base_width = width;

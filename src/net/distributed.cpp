@@ -390,9 +390,12 @@ LossTerms distributedLosses(ProcessGroup& group, SmacNet& net, const Batch& batc
     attract = attract + attractLoss(s);
     scans += 1;
   }
-  std::vector<torch::Tensor> sums{repel.detach().to(torch::kDouble).reshape({1}),
-                                  attract.detach().to(torch::kDouble).reshape({1}),
-                                  torch::full({1}, scans, torch::kDouble)};
+  // Copies: the all-reduce writes into them, and in float64 `to` would return the loss itself
+  // (repel and attract are one tensor when this rank has no scan with instances).
+  const auto copyOf = [](const torch::Tensor& t) {
+    return t.detach().to(torch::kDouble, /*non_blocking=*/false, /*copy=*/true).reshape({1});
+  };
+  std::vector<torch::Tensor> sums{copyOf(repel), copyOf(attract), torch::full({1}, scans, torch::kDouble)};
   group.allReduceSum(sums);
   const double all_scans = sums[2].item<double>();
   const auto shareOf = [&](const torch::Tensor& local, const torch::Tensor& total) {

@@ -101,7 +101,10 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
     h << "note_" << k << " " << clean << "\n";
   }
   torch::serialize::OutputArchive archive;
-  net->save(archive);
+  if (net->parameters().front().scalar_type() == torch::kFloat)
+    net->save(archive);
+  else
+    copyOfNetwork(net, c)->save(archive);
   std::ostringstream body;
   archive.save_to(body);
   const std::string weights = body.str();
@@ -253,6 +256,17 @@ void copyWeights(SmacNet& from, SmacNet& to) {
   for (auto& p : to->named_parameters()) p.value().copy_(src[p.key()]);
   auto srcb = from->named_buffers();
   for (auto& b : to->named_buffers()) b.value().copy_(srcb[b.key()]);
+}
+
+SmacNet copyOfNetwork(SmacNet& from, const NetConfig& config, torch::ScalarType dtype) {
+  auto generator = at::detail::getDefaultCPUGenerator();
+  const at::Tensor state = generator.get_state();
+  SmacNet copy(config);
+  generator.set_state(state);
+  if (dtype != torch::kFloat) copy->to(dtype);
+  copyWeights(from, copy);
+  copy->eval();
+  return copy;
 }
 
 PanopticParams pipelineParams(const ModelInfo& info) {

@@ -32,10 +32,10 @@ std::vector<std::vector<std::pair<int, int>>> smaWindows(int kernel) {
 BevCells buildBevCells(const torch::Tensor& positions, const std::vector<int32_t>& batch,
                        const SmaParams& params) {
   if (!(params.cell_size > 0)) throw Error("SMA cell size must be positive");
-  const auto pos = positions.detach().to(torch::kFloat).contiguous();
+  const auto pos = positions.detach().to(torch::kDouble).contiguous();  // float32 is exact in double
   const int64_t m = pos.size(0);
   if (static_cast<int64_t>(batch.size()) != m) throw Error("buildBevCells: batch index size mismatch");
-  const float* p = pos.data_ptr<float>();
+  const double* p = pos.data_ptr<double>();
   BevCells cells;
   cells.point_cell.resize(m);
   std::unordered_map<int64_t, int64_t> index;

@@ -60,10 +60,13 @@ Trainer::Trainer(TrainOptions options, ClassConfig classes, ScanSource source, s
   if (opt_.out_dir.empty()) throw Error("training: no output directory");
   if (!(opt_.ema_decay >= 0 && opt_.ema_decay < 1)) throw Error("training: EMA decay must be in [0, 1)");
   if (opt_.ema_start < 0) throw Error("training: EMA start step must not be negative");
+  if (opt_.precision != torch::kFloat && opt_.precision != torch::kDouble)
+    throw Error("training: the precision must be float32 or float64");
   opt_.net.num_classes = classes_.numClasses();
   torch::set_num_threads(std::max(1, opt_.threads));
   torch::manual_seed(opt_.seed);
   net_ = SmacNet(opt_.net);
+  if (opt_.precision != torch::kFloat) net_->to(opt_.precision);  // the float32 initial values, exactly
   net_->train();
   // Every gradient defined from the start. zero_grad() keeps a defined gradient defined
   // (zeroed), and SGD skips parameters whose gradient is undefined: without this, a branch
@@ -75,7 +78,7 @@ Trainer::Trainer(TrainOptions options, ClassConfig classes, ScanSource source, s
       torch::optim::SGDOptions(opt_.lr).momentum(opt_.momentum).weight_decay(opt_.weight_decay));
   const auto w = classWeightsFromFrequencies(classes_.trainFrequencies(), classes_.ignoredIds(), 1e-3,
                                             opt_.class_weight_power);
-  class_weights_ = torch::tensor(w, torch::kFloat);
+  class_weights_ = torch::tensor(w, torch::kFloat).to(opt_.precision);
   std::filesystem::create_directories(opt_.out_dir);
 }
 
@@ -105,6 +108,18 @@ LabeledScan Trainer::scanAt(std::uint64_t index) {
   return *it->second;
 }
 
+namespace {
+// The batch's floating-point tensors in the training precision (collate makes float32).
+Batch inPrecision(Batch b, torch::ScalarType dtype) {
+  if (dtype == torch::kFloat) return b;
+  b.input = b.input.to(dtype);
+  b.geometry = b.geometry.to(dtype);
+  b.offset = b.offset.to(dtype);
+  for (auto& c : b.centroids) c = c.to(dtype);
+  return b;
+}
+}  // namespace
+
 Batch Trainer::makeBatch(int step) {
   std::vector<TrainingExample> examples;
   const auto [first, items] = batchItems();  // this rank's items of the step's batch of `items`
@@ -120,7 +135,7 @@ Batch Trainer::makeBatch(int step) {
     }
     examples.push_back(std::move(ex));
   }
-  return collate(examples);
+  return inPrecision(collate(examples), opt_.precision);
 }
 
 namespace {
@@ -170,7 +185,9 @@ PanopticParams Trainer::pipelineParams() const {
 
 PanopticResults Trainer::validate(const TrainCallbacks& cb) {
   PanopticEvaluator evaluator(classes_);
-  auto backend = std::make_shared<NetBackend>(LoadedModel{net_, modelInfo()}, "training");
+  // Inference runs in float32 (its fused kernels are float-only): a copy when training in float64.
+  SmacNet net = opt_.precision == torch::kFloat ? net_ : copyOfNetwork(net_, opt_.net);
+  auto backend = std::make_shared<NetBackend>(LoadedModel{net, modelInfo()}, "training");
   const PanopticPipeline pipeline(backend, classes_, pipelineParams(), opt_.sensor);
   for (std::size_t i = 0; i < validation_.size(); ++i) {
     evaluator.addScan(pipeline.segment(validation_[i].cloud).labels, validation_[i].labels);
@@ -180,24 +197,10 @@ PanopticResults Trainer::validate(const TrainCallbacks& cb) {
   return evaluator.results();
 }
 
-namespace {
-// A network of `config` with `from`'s weights, built without drawing from LibTorch's
-// global generator (so starting the average never changes the training's random stream).
-SmacNet copyOf(SmacNet& from, const NetConfig& config) {
-  auto generator = at::detail::getDefaultCPUGenerator();
-  const at::Tensor state = generator.get_state();
-  SmacNet copy(config);
-  generator.set_state(state);
-  copyWeights(from, copy);
-  copy->eval();
-  return copy;
-}
-}  // namespace
-
 void Trainer::updateAverage() {
   if (opt_.ema_decay <= 0 || step_ < opt_.ema_start) return;
   if (!ema_) {
-    ema_ = copyOf(net_, opt_.net);
+    ema_ = copyOfNetwork(net_, opt_.net, opt_.precision);
     return;
   }
   torch::NoGradGuard no_grad;
@@ -229,6 +232,53 @@ void Trainer::writeCsv() const {
   writeFileAtomic(opt_.out_dir + "/log.csv", text.data(), text.size());
 }
 
+namespace {
+// The floating-point parameters and buffers of `net`, in a fixed order.
+std::vector<torch::Tensor> floatingState(SmacNet& net) {
+  std::vector<torch::Tensor> t;
+  for (auto& p : net->parameters()) t.push_back(p);
+  for (auto& b : net->buffers())
+    if (b.is_floating_point()) t.push_back(b);
+  return t;
+}
+
+// The weights of the network and of its average in their own precision, by index (the
+// checkpoint's models are float32, like every model file).
+std::string exactWeights(SmacNet& net, SmacNet& average) {
+  torch::serialize::OutputArchive oa;
+  const auto write = [&oa](const std::string& prefix, SmacNet& n) {
+    const auto t = floatingState(n);
+    for (std::size_t i = 0; i < t.size(); ++i) oa.write(prefix + std::to_string(i), t[i].detach());
+  };
+  write("net_", net);
+  if (average) write("average_", average);
+  std::ostringstream os;
+  oa.save_to(os);
+  return os.str();
+}
+
+void readExactWeights(const char* data, std::size_t size, const std::string& path, SmacNet& net, SmacNet& average) {
+  try {
+    torch::serialize::InputArchive ia;
+    ia.load_from(data, size);
+    const auto read = [&](const std::string& prefix, SmacNet& n) {
+      torch::NoGradGuard no_grad;
+      auto t = floatingState(n);
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        torch::Tensor v;
+        if (!ia.try_read(prefix + std::to_string(i), v) || v.sizes() != t[i].sizes())
+          throw fileError(path, "the float64 weights do not match the network");
+        t[i].copy_(v);
+      }
+    };
+    read("net_", net);
+    if (average) read("average_", average);
+  } catch (const c10::Error& e) {
+    throw fileError(path, std::string("float64 weights unreadable: ") + e.what_without_backtrace());
+  }
+}
+}  // namespace
+
 void Trainer::saveCheckpoint() {
   const std::string model = serializeModel(net_, modelInfo());
   // The SGD momentum buffers by parameter index. (LibTorch's Optimizer::save keys its state
@@ -246,6 +296,7 @@ void Trainer::saveCheckpoint() {
   oa.save_to(os);
   const std::string optim = os.str();
   const std::string ema = ema_ ? serializeModel(ema_, averageInfo()) : std::string();
+  const std::string exact = opt_.precision == torch::kFloat ? std::string() : exactWeights(net_, ema_);
   std::ostringstream h;
   h.precision(17);
   // Only what the steps determine (no wall time), so the bytes depend on the step alone;
@@ -255,8 +306,9 @@ void Trainer::saveCheckpoint() {
     << acc_.tv << "," << acc_.offset << "," << acc_.repel << "," << acc_.attract << "\nmodel_bytes " << model.size()
     << "\noptim_format momentum_by_index\noptim_bytes " << optim.size();
   if (ema_) h << "\nema_bytes " << ema.size();
+  if (!exact.empty()) h << "\nweights_float64_bytes " << exact.size();
   h << "\nend\n";
-  const std::string bytes = h.str() + model + optim + ema;
+  const std::string bytes = h.str() + model + optim + ema + exact;
   writeFileAtomic(opt_.out_dir + "/checkpoint.ckpt", bytes.data(), bytes.size());
 }
 
@@ -273,8 +325,9 @@ bool Trainer::resume() {
     throw fileError(path, "truncated checkpoint header");
   const std::size_t mb = std::stoull(kv["model_bytes"]), ob = std::stoull(kv["optim_bytes"]);
   const std::size_t eb = kv.count("ema_bytes") ? std::stoull(kv["ema_bytes"]) : 0;
+  const std::size_t xb = kv.count("weights_float64_bytes") ? std::stoull(kv["weights_float64_bytes"]) : 0;
   const std::size_t off = static_cast<std::size_t>(in.tellg());
-  if (bytes.size() < off + mb + ob + eb) throw fileError(path, "truncated checkpoint");
+  if (bytes.size() < off + mb + ob + eb + xb) throw fileError(path, "truncated checkpoint");
   LoadedModel m = parseModel(bytes.substr(off, mb), path, classes_.numClasses());
   if (m.info.config.describe() != opt_.net.describe())
     throw fileError(path, "checkpoint architecture (" + m.info.config.describe() + ") differs from the requested (" +
@@ -294,7 +347,7 @@ bool Trainer::resume() {
         if (buffer.sizes() != params[i].sizes())
           throw fileError(path, "momentum buffer " + std::to_string(i) + " does not match its parameter");
         auto sgd = std::make_unique<torch::optim::SGDParamState>();
-        sgd->momentum_buffer(buffer);
+        sgd->momentum_buffer(buffer.to(params[i].scalar_type()));
         state[c10::guts::to_string(params[i].unsafeGetTensorImpl())] = std::move(sgd);
       }
     } else {
@@ -331,8 +384,11 @@ bool Trainer::resume() {
   ema_ = nullptr;
   if (eb > 0 && opt_.ema_decay > 0 && step_ >= opt_.ema_start) {
     LoadedModel avg = parseModel(bytes.substr(off + mb + ob, eb), path + " (weight average)", classes_.numClasses());
-    ema_ = copyOf(avg.net, opt_.net);
+    ema_ = copyOfNetwork(avg.net, opt_.net, opt_.precision);
   }
+  // A float64 run continues from its float64 weights (a float32 one from the models).
+  if (xb > 0 && opt_.precision == torch::kDouble)
+    readExactWeights(bytes.data() + off + mb + ob + eb, xb, path, net_, ema_);
   // The provenance notes (the command that started the run...) stay those of the start.
   for (const auto& [k, v] : m.info.notes)
     if (k != "step" && k != "seed" && k != "train_seconds") opt_.notes[k] = v;

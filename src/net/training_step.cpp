@@ -15,7 +15,7 @@ std::vector<SmaLossInput> smaOnThings(SmacNet& net, const NetOutput& out, const 
     for (auto& r : result) {
       r.positions = out.offsets.sum().mul(0.0).reshape({1, 1}).expand({0, 2});
       r.instance = torch::zeros({0}, torch::kLong);
-      r.centroids = torch::zeros({0, 2});
+      r.centroids = torch::zeros({0, 2}, out.offsets.options());
     }
     return result;
   }

@@ -1,7 +1,8 @@
 // Data-parallel smac_train (docs/distributed.md): two processes of one thread on 127.0.0.1,
 // each with batch B, train to the same weights as one process with batch 2B over the same
-// scans; while they run, they listen on 127.0.0.1 only. A tiny configuration (VLP-16
-// images cropped to 64 columns, base width 4, 20 steps).
+// scans (in float32 up to its rounding, in float64 on every tensor); while they run, they
+// listen on 127.0.0.1 only. A tiny configuration (VLP-16 images cropped to 64 columns, base
+// width 4, 20 steps).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -22,10 +23,11 @@ namespace {
 
 const std::string kTrain = std::string(PCL_SMAC_TOOLS_DIR) + "/smac_train";
 
-std::vector<std::string> tinyRun(const std::string& out, int batch) {
+std::vector<std::string> tinyRun(const std::string& out, int batch, const std::string& precision = "float32") {
   return {kTrain, "--out", out, "--steps", "20", "--batch", std::to_string(batch), "--crop", "64", "--scan-reuse", "1",
           "--sensor", "vlp16", "--width", "4", "--threads", "1", "--seed", "5", "--warmup", "2",
-          "--checkpoint-every", "20", "--val-scans", "0", "--log-every", "5", "--lr", "0.001", "--randomize", "0"};
+          "--checkpoint-every", "20", "--val-scans", "0", "--log-every", "5", "--lr", "0.001", "--randomize", "0",
+          "--precision", precision};
 }
 
 std::vector<std::string> asRank(std::vector<std::string> args, int rank, int port) {
@@ -44,6 +46,38 @@ std::string textOf(const std::string& path) {
 int runAlone(const std::vector<std::string>& args, const std::string& log) {
   const pid_t pid = spawnLogged(args, log);
   return pid > 0 ? waitFor(pid, std::chrono::minutes(5)) : -3;
+}
+
+struct GroupRun {
+  int port = 0;                        ///< the rendezvous port
+  int status0 = -100, status1 = -100;  ///< exit codes of ranks 0 and 1
+  std::set<std::string> listening;     ///< every listening socket of both, polled while they ran
+};
+
+/// Runs `args` as ranks 0 and 1 of a group on 127.0.0.1 (logs DIR/NAME_rank0.log, _rank1.log).
+GroupRun runGroup(const std::vector<std::string>& args, const ScratchDir& dir, const std::string& name) {
+  GroupRun g;
+  g.port = freeLoopbackPort();
+  EXPECT_GT(g.port, 0);
+  const pid_t r0 = spawnLogged(asRank(args, 0, g.port), dir.file(name + "_rank0.log"));
+  const pid_t r1 = spawnLogged(asRank(args, 1, g.port), dir.file(name + "_rank1.log"));
+  EXPECT_GT(r0, 0);
+  EXPECT_GT(r1, 0);
+  if (r0 <= 0 || r1 <= 0) return g;
+  int status = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while ((g.status0 == -100 || g.status1 == -100) && std::chrono::steady_clock::now() < end) {
+    for (const pid_t pid : {r0, r1})
+      for (const auto& a : listeningAddresses(pid)) g.listening.insert(a);
+    if (g.status0 == -100 && ::waitpid(r0, &status, WNOHANG) == r0)
+      g.status0 = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (g.status1 == -100 && ::waitpid(r1, &status, WNOHANG) == r1)
+      g.status1 = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (g.status0 == -100) g.status0 = waitFor(r0, std::chrono::milliseconds(1));
+  if (g.status1 == -100) g.status1 = waitFor(r1, std::chrono::milliseconds(1));
+  return g;
 }
 
 /// Largest |a - b| over the largest |b| of each parameter and buffer (floating point);
@@ -83,34 +117,16 @@ TEST(DistributedTraining, TwoRanksOfBatchBGiveTheWeightsOfOneProcessWithBatch2B)
   ScratchDir dir;
   ASSERT_EQ(runAlone(tinyRun(dir.file("single"), 2), dir.file("single.log")), 0) << textOf(dir.file("single.log"));
   ASSERT_EQ(runAlone(tinyRun(dir.file("half"), 1), dir.file("half.log")), 0) << textOf(dir.file("half.log"));
-
-  const int port = freeLoopbackPort();
-  ASSERT_GT(port, 0);
-  const pid_t r0 = spawnLogged(asRank(tinyRun(dir.file("group"), 1), 0, port), dir.file("rank0.log"));
-  const pid_t r1 = spawnLogged(asRank(tinyRun(dir.file("group"), 1), 1, port), dir.file("rank1.log"));
-  ASSERT_GT(r0, 0);
-  ASSERT_GT(r1, 0);
-  // Every listening socket of both ranks, polled while they run.
-  std::set<std::string> listening;
-  int s0 = -100, s1 = -100, status = 0;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while ((s0 == -100 || s1 == -100) && std::chrono::steady_clock::now() < end) {
-    for (const pid_t pid : {r0, r1})
-      for (const auto& a : listeningAddresses(pid)) listening.insert(a);
-    if (s0 == -100 && ::waitpid(r0, &status, WNOHANG) == r0) s0 = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-    if (s1 == -100 && ::waitpid(r1, &status, WNOHANG) == r1) s1 = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  if (s0 == -100) s0 = waitFor(r0, std::chrono::milliseconds(1));
-  if (s1 == -100) s1 = waitFor(r1, std::chrono::milliseconds(1));
-  ASSERT_EQ(s0, 0) << textOf(dir.file("rank0.log"));
-  ASSERT_EQ(s1, 0) << textOf(dir.file("rank1.log"));
-  EXPECT_NE(textOf(dir.file("rank1.log")).find("rank 1 of 2: trained to step 20"), std::string::npos)
-      << textOf(dir.file("rank1.log"));
+  const GroupRun run = runGroup(tinyRun(dir.file("group"), 1), dir, "group");
+  ASSERT_EQ(run.status0, 0) << textOf(dir.file("group_rank0.log"));
+  ASSERT_EQ(run.status1, 0) << textOf(dir.file("group_rank1.log"));
+  EXPECT_NE(textOf(dir.file("group_rank1.log")).find("rank 1 of 2: trained to step 20"), std::string::npos)
+      << textOf(dir.file("group_rank1.log"));
 
   // The rendezvous port was seen listening, and nothing listened beyond 127.0.0.1.
-  EXPECT_TRUE(listening.count("127.0.0.1:" + std::to_string(port))) << "the rendezvous store was never seen listening";
-  for (const auto& a : listening) EXPECT_EQ(a.rfind("127.0.0.1:", 0), 0u) << "a rank listened on " << a;
+  EXPECT_TRUE(run.listening.count("127.0.0.1:" + std::to_string(run.port)))
+      << "the rendezvous store was never seen listening";
+  for (const auto& a : run.listening) EXPECT_EQ(a.rfind("127.0.0.1:", 0), 0u) << "a rank listened on " << a;
 
   auto single = pcl_smac::net::readModel(dir.file("single/final.smac"));
   auto group = pcl_smac::net::readModel(dir.file("group/final.smac"));
@@ -118,19 +134,48 @@ TEST(DistributedTraining, TwoRanksOfBatchBGiveTheWeightsOfOneProcessWithBatch2B)
   std::string name;
   double overall = 0, far_overall = 0;
   const double d = worstRelativeDifference(group.net, single.net, name, overall);
-  std::printf("2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor %.3g (%s), "
-              "of all parameters %.3g\n", d, name.c_str(), overall);
+  std::printf("float32: 2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor "
+              "%.3g (%s), of all parameters %.3g\n", d, name.c_str(), overall);
   // Float32 rounding (the two runs sum in other orders) grows over the steps, most on the
-  // BatchNorm biases, which start at 0 (docs/distributed.md).
+  // BatchNorm biases, which start at 0 (docs/distributed.md); in float64 the next test
+  // holds every tensor to 1e-5.
   EXPECT_LE(d, 1e-3) << name;
   EXPECT_LE(overall, 1e-5);
   // The comparison can tell batches apart: one process with batch 1 is far from both.
   const double far = worstRelativeDifference(half.net, single.net, name, far_overall);
-  std::printf("1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far, name.c_str(),
-              far_overall);
+  std::printf("float32: 1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far,
+              name.c_str(), far_overall);
   EXPECT_GT(far, 1e-2);
   EXPECT_GT(far_overall, 10 * overall);
   // Only rank 0 wrote the run.
   EXPECT_TRUE(fs::exists(dir.file("group/checkpoint.ckpt")));
   EXPECT_TRUE(fs::exists(dir.file("group/log.csv")));
+}
+
+// The same runs trained in float64: rounding no longer hides the algorithm, and every
+// parameter and buffer agrees to 1e-5 (read from the float32 model files).
+TEST(DistributedTraining, InFloat64TwoRanksOfBatchBGiveEveryTensorOfOneProcessWithBatch2B) {
+  if (!fs::exists(kTrain)) GTEST_SKIP() << "smac_train is not built in this tree (" << kTrain << ")";
+  ScratchDir dir;
+  ASSERT_EQ(runAlone(tinyRun(dir.file("single"), 2, "float64"), dir.file("single.log")), 0)
+      << textOf(dir.file("single.log"));
+  ASSERT_EQ(runAlone(tinyRun(dir.file("half"), 1, "float64"), dir.file("half.log")), 0) << textOf(dir.file("half.log"));
+  const GroupRun run = runGroup(tinyRun(dir.file("group"), 1, "float64"), dir, "group");
+  ASSERT_EQ(run.status0, 0) << textOf(dir.file("group_rank0.log"));
+  ASSERT_EQ(run.status1, 0) << textOf(dir.file("group_rank1.log"));
+
+  auto single = pcl_smac::net::readModel(dir.file("single/final.smac"));
+  auto group = pcl_smac::net::readModel(dir.file("group/final.smac"));
+  auto half = pcl_smac::net::readModel(dir.file("half/final.smac"));
+  std::string name;
+  double overall = 0, far_overall = 0;
+  const double d = worstRelativeDifference(group.net, single.net, name, overall);
+  std::printf("float64: 2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor "
+              "%.3g (%s), of all parameters %.3g\n", d, name.c_str(), overall);
+  EXPECT_LE(d, 1e-5) << name;
+  EXPECT_LE(overall, 1e-5);
+  const double far = worstRelativeDifference(half.net, single.net, name, far_overall);
+  std::printf("float64: 1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far,
+              name.c_str(), far_overall);
+  EXPECT_GT(far, 1e-2);
 }

@@ -196,6 +196,45 @@ TEST(Training, WeightAverageResumesExactly) {
   EXPECT_FALSE(third.averagedNetwork());
 }
 
+// Training in float64: the network and its average in double, the model files in float32
+// (the double weights rounded), and --resume continues from the double weights exactly.
+TEST(Training, Float64ResumesExactlyAndWritesFloat32Models) {
+  if (!std::filesystem::exists(kSample + ".bin")) GTEST_SKIP() << "no " << kSample << ".bin";
+  const LabeledScan scan = sampleScan();
+  const auto source = [&](std::uint64_t) { return scan; };
+  const ClassConfig classes = ClassConfig::loadDefault();
+  TrainOptions a = tinyOptions(freshDir("f64_straight"));
+  a.steps = 4;
+  a.precision = torch::kDouble;
+  a.ema_decay = 0.5;
+  a.ema_start = 1;
+  Trainer straight(a, classes, source, {});
+  straight.run();
+  TrainOptions b = a;
+  b.out_dir = freshDir("f64_resumed");
+  const auto resumed = interruptedAndResumed(b, classes, source, 3);
+  Trainer& second = *resumed;
+  second.run();
+  const auto same = [](SmacNet& x, SmacNet& y) {
+    auto py = y->named_parameters();
+    for (const auto& p : x->named_parameters()) {
+      EXPECT_EQ(p.value().scalar_type(), torch::kDouble) << p.key();
+      EXPECT_TRUE(torch::equal(p.value(), py[p.key()])) << p.key();
+    }
+    auto by = y->named_buffers();
+    for (const auto& q : x->named_buffers()) EXPECT_TRUE(torch::equal(q.value(), by[q.key()])) << q.key();
+  };
+  same(second.network(), straight.network());
+  ASSERT_TRUE(second.averagedNetwork());
+  same(second.averagedNetwork(), straight.averagedNetwork());
+  const LoadedModel m = readModel(a.out_dir + "/final.smac", classes.numClasses());
+  auto trained = straight.network()->named_parameters();
+  for (const auto& p : m.net->named_parameters()) {
+    EXPECT_EQ(p.value().scalar_type(), torch::kFloat) << p.key();
+    EXPECT_TRUE(torch::equal(p.value(), trained[p.key()].to(torch::kFloat))) << p.key();
+  }
+}
+
 TEST(Training, LearningRateSchedule) {
   TrainOptions o;
   o.lr = 0.01;

@@ -40,7 +40,9 @@ struct LoadedModel {
   ModelInfo info;
 };
 
-/// Serialises the header and the network to bytes / to a file (atomically).
+/// Serialises the header and the network to bytes / to a file (atomically). The weights
+/// are written in float32 whatever the network's precision (a float64 network, as
+/// `smac_train --precision float64` trains, is converted), so every reader reads them.
 std::string serializeModel(SmacNet& net, const ModelInfo& info);
 void saveModel(const std::string& path, SmacNet& net, const ModelInfo& info);
 
@@ -53,7 +55,13 @@ LoadedModel readModel(const std::string& path, int expected_classes = -1);
 /// BEV cell, SMA kernel and BFS radius.
 PanopticParams pipelineParams(const ModelInfo& info);
 
-/// Copies parameters and buffers from `from` into `to` (same architecture).
+/// Copies parameters and buffers from `from` into `to` (same architecture; converted to
+/// the precision of `to`).
 void copyWeights(SmacNet& from, SmacNet& to);
+
+/// A network of `config` with `from`'s weights in `dtype`, in eval mode, built without
+/// drawing from LibTorch's global generator (so a copy taken during a training run never
+/// changes its random stream).
+SmacNet copyOfNetwork(SmacNet& from, const NetConfig& config, torch::ScalarType dtype = torch::kFloat);
 
 }  // namespace pcl_smac::net

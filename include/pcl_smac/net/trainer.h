@@ -57,6 +57,11 @@ struct TrainOptions {
   double ema_decay = 0.0;
   int ema_start = 0;
   std::map<std::string, std::string> notes;  ///< provenance written into the model files
+  /// Arithmetic of the training: torch::kFloat, or torch::kDouble for the network, its
+  /// inputs, targets, class weights, losses, SMA and the group's collectives in double
+  /// (data-parallel equality far below float32 rounding). Model files are float32 either
+  /// way; the checkpoint keeps the float64 weights besides, so --resume stays exact.
+  torch::ScalarType precision = torch::kFloat;
 };
 
 /// Produces training scan number `index` (deterministic in the index).
