@@ -110,43 +110,61 @@ double worstRelativeDifference(pcl_smac::net::SmacNet& a, pcl_smac::net::SmacNet
   return worst;
 }
 
+/// The tiny training in `precision` three ways: 1 process x batch 2 (the reference),
+/// 1 process x batch 1 (the control) and 2 ranks x batch 1; the differences of the last two
+/// from the reference, read from their final.smac files (printed too).
+struct ThreeWays {
+  bool ran = false;  ///< every run exited 0
+  GroupRun group_run;
+  double group = 0, group_overall = 0, control = 0, control_overall = 0;
+  std::string group_tensor, control_tensor;  ///< the tensors of the largest differences
+};
+
+ThreeWays trainThreeWays(const ScratchDir& dir, const std::string& precision) {
+  ThreeWays t;
+  for (const auto& [name, batch] : {std::pair<std::string, int>{"single", 2}, {"half", 1}}) {
+    const int status = runAlone(tinyRun(dir.file(name), batch, precision), dir.file(name + ".log"));
+    EXPECT_EQ(status, 0) << textOf(dir.file(name + ".log"));
+    if (status != 0) return t;
+  }
+  t.group_run = runGroup(tinyRun(dir.file("group"), 1, precision), dir, "group");
+  EXPECT_EQ(t.group_run.status0, 0) << textOf(dir.file("group_rank0.log"));
+  EXPECT_EQ(t.group_run.status1, 0) << textOf(dir.file("group_rank1.log"));
+  if (t.group_run.status0 != 0 || t.group_run.status1 != 0) return t;
+  auto single = pcl_smac::net::readModel(dir.file("single/final.smac"));
+  auto group = pcl_smac::net::readModel(dir.file("group/final.smac"));
+  auto half = pcl_smac::net::readModel(dir.file("half/final.smac"));
+  t.group = worstRelativeDifference(group.net, single.net, t.group_tensor, t.group_overall);
+  t.control = worstRelativeDifference(half.net, single.net, t.control_tensor, t.control_overall);
+  std::printf("%s: 2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor %.3g (%s), "
+              "of all parameters %.3g\n", precision.c_str(), t.group, t.group_tensor.c_str(), t.group_overall);
+  std::printf("%s: 1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n",
+              precision.c_str(), t.control, t.control_tensor.c_str(), t.control_overall);
+  t.ran = true;
+  return t;
+}
+
 }  // namespace
 
 TEST(DistributedTraining, TwoRanksOfBatchBGiveTheWeightsOfOneProcessWithBatch2B) {
   if (!fs::exists(kTrain)) GTEST_SKIP() << "smac_train is not built in this tree (" << kTrain << ")";
   ScratchDir dir;
-  ASSERT_EQ(runAlone(tinyRun(dir.file("single"), 2), dir.file("single.log")), 0) << textOf(dir.file("single.log"));
-  ASSERT_EQ(runAlone(tinyRun(dir.file("half"), 1), dir.file("half.log")), 0) << textOf(dir.file("half.log"));
-  const GroupRun run = runGroup(tinyRun(dir.file("group"), 1), dir, "group");
-  ASSERT_EQ(run.status0, 0) << textOf(dir.file("group_rank0.log"));
-  ASSERT_EQ(run.status1, 0) << textOf(dir.file("group_rank1.log"));
+  const ThreeWays t = trainThreeWays(dir, "float32");
+  ASSERT_TRUE(t.ran);
   EXPECT_NE(textOf(dir.file("group_rank1.log")).find("rank 1 of 2: trained to step 20"), std::string::npos)
       << textOf(dir.file("group_rank1.log"));
-
   // The rendezvous port was seen listening, and nothing listened beyond 127.0.0.1.
-  EXPECT_TRUE(run.listening.count("127.0.0.1:" + std::to_string(run.port)))
+  EXPECT_TRUE(t.group_run.listening.count("127.0.0.1:" + std::to_string(t.group_run.port)))
       << "the rendezvous store was never seen listening";
-  for (const auto& a : run.listening) EXPECT_EQ(a.rfind("127.0.0.1:", 0), 0u) << "a rank listened on " << a;
-
-  auto single = pcl_smac::net::readModel(dir.file("single/final.smac"));
-  auto group = pcl_smac::net::readModel(dir.file("group/final.smac"));
-  auto half = pcl_smac::net::readModel(dir.file("half/final.smac"));
-  std::string name;
-  double overall = 0, far_overall = 0;
-  const double d = worstRelativeDifference(group.net, single.net, name, overall);
-  std::printf("float32: 2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor "
-              "%.3g (%s), of all parameters %.3g\n", d, name.c_str(), overall);
+  for (const auto& a : t.group_run.listening) EXPECT_EQ(a.rfind("127.0.0.1:", 0), 0u) << "a rank listened on " << a;
   // Float32 rounding (the two runs sum in other orders) grows over the steps, most on the
   // BatchNorm biases, which start at 0 (docs/distributed.md); in float64 the next test
   // holds every tensor to 1e-5.
-  EXPECT_LE(d, 1e-3) << name;
-  EXPECT_LE(overall, 1e-5);
+  EXPECT_LE(t.group, 1e-3) << t.group_tensor;
+  EXPECT_LE(t.group_overall, 1e-5);
   // The comparison can tell batches apart: one process with batch 1 is far from both.
-  const double far = worstRelativeDifference(half.net, single.net, name, far_overall);
-  std::printf("float32: 1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far,
-              name.c_str(), far_overall);
-  EXPECT_GT(far, 1e-2);
-  EXPECT_GT(far_overall, 10 * overall);
+  EXPECT_GT(t.control, 1e-2);
+  EXPECT_GT(t.control_overall, 10 * t.group_overall);
   // Only rank 0 wrote the run.
   EXPECT_TRUE(fs::exists(dir.file("group/checkpoint.ckpt")));
   EXPECT_TRUE(fs::exists(dir.file("group/log.csv")));
@@ -157,25 +175,10 @@ TEST(DistributedTraining, TwoRanksOfBatchBGiveTheWeightsOfOneProcessWithBatch2B)
 TEST(DistributedTraining, InFloat64TwoRanksOfBatchBGiveEveryTensorOfOneProcessWithBatch2B) {
   if (!fs::exists(kTrain)) GTEST_SKIP() << "smac_train is not built in this tree (" << kTrain << ")";
   ScratchDir dir;
-  ASSERT_EQ(runAlone(tinyRun(dir.file("single"), 2, "float64"), dir.file("single.log")), 0)
-      << textOf(dir.file("single.log"));
-  ASSERT_EQ(runAlone(tinyRun(dir.file("half"), 1, "float64"), dir.file("half.log")), 0) << textOf(dir.file("half.log"));
-  const GroupRun run = runGroup(tinyRun(dir.file("group"), 1, "float64"), dir, "group");
-  ASSERT_EQ(run.status0, 0) << textOf(dir.file("group_rank0.log"));
-  ASSERT_EQ(run.status1, 0) << textOf(dir.file("group_rank1.log"));
-
-  auto single = pcl_smac::net::readModel(dir.file("single/final.smac"));
-  auto group = pcl_smac::net::readModel(dir.file("group/final.smac"));
-  auto half = pcl_smac::net::readModel(dir.file("half/final.smac"));
-  std::string name;
-  double overall = 0, far_overall = 0;
-  const double d = worstRelativeDifference(group.net, single.net, name, overall);
-  std::printf("float64: 2 ranks x batch 1 against 1 process x batch 2: largest relative difference of a tensor "
-              "%.3g (%s), of all parameters %.3g\n", d, name.c_str(), overall);
-  EXPECT_LE(d, 1e-5) << name;
-  EXPECT_LE(overall, 1e-5);
-  const double far = worstRelativeDifference(half.net, single.net, name, far_overall);
-  std::printf("float64: 1 process x batch 1 against 1 process x batch 2: %.3g (%s), of all parameters %.3g\n", far,
-              name.c_str(), far_overall);
-  EXPECT_GT(far, 1e-2);
+  const ThreeWays t = trainThreeWays(dir, "float64");
+  ASSERT_TRUE(t.ran);
+  EXPECT_LE(t.group, 1e-5) << t.group_tensor;
+  EXPECT_LE(t.group_overall, 1e-5);
+  EXPECT_GT(t.control, 1e-2);
+  EXPECT_GT(t.control_overall, 10 * t.group_overall);
 }
