@@ -45,6 +45,15 @@ TrainOptions tinyOptions(const std::string& dir) {
   return o;
 }
 
+// Four steps of tinyOptions with the weight average from step 1.
+TrainOptions averagedOptions(const std::string& dir) {
+  TrainOptions o = tinyOptions(dir);
+  o.steps = 4;
+  o.ema_decay = 0.5;
+  o.ema_start = 1;
+  return o;
+}
+
 std::string freshDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("pcl_smac_train_" + name + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
@@ -163,10 +172,7 @@ TEST(Training, WeightAverageResumesExactly) {
   const LabeledScan scan = sampleScan();
   const auto source = [&](std::uint64_t) { return scan; };
   const ClassConfig classes = ClassConfig::loadDefault();
-  TrainOptions a = tinyOptions(freshDir("ema_straight"));
-  a.steps = 4;
-  a.ema_decay = 0.5;
-  a.ema_start = 1;
+  TrainOptions a = averagedOptions(freshDir("ema_straight"));
   Trainer straight(a, classes, source, {});
   straight.run();
   TrainOptions b = a;
@@ -203,11 +209,8 @@ TEST(Training, Float64ResumesExactlyAndWritesFloat32Models) {
   const LabeledScan scan = sampleScan();
   const auto source = [&](std::uint64_t) { return scan; };
   const ClassConfig classes = ClassConfig::loadDefault();
-  TrainOptions a = tinyOptions(freshDir("f64_straight"));
-  a.steps = 4;
+  TrainOptions a = averagedOptions(freshDir("f64_straight"));
   a.precision = torch::kDouble;
-  a.ema_decay = 0.5;
-  a.ema_start = 1;
   Trainer straight(a, classes, source, {});
   straight.run();
   TrainOptions b = a;
