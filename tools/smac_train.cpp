@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
         ("seed", po::value(&o.seed)->default_value(1), "seed of initialisation, scan order, augmentation and crops")
         ("threads", po::value(&o.threads)->default_value(2), "LibTorch threads")
         ("precision", po::value(&precision)->default_value("float32"),
-         "arithmetic of the training: float32, or float64 (slower; for checking that N processes train "
+         "arithmetic of the training: float32, or float64 (to check that N processes train "
          "as one). Model files are float32 either way")
         ("preset", po::value(&preset)->default_value("cpu"), "network preset: cpu (shipped) or paper")
         ("width", po::value(&width)->default_value(0), "override the base width of the preset")
