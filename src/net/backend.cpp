@@ -2,19 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
+#include <optional>
 
 #include <c10/core/Allocator.h>
 #include <c10/util/ThreadLocalDebugInfo.h>
 
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/threads.h"
 #include "pcl_smac/net/training_data.h"
 
 namespace pcl_smac::net {
 
-NetBackend::NetBackend(LoadedModel model, std::string name) : model_(std::move(model)), name_(std::move(name)) {
+NetBackend::NetBackend(LoadedModel model, std::string name, InferenceOptions options)
+    : model_(std::move(model)), name_(std::move(name)), options_(options) {
   model_.net->eval();
+  if (options_.fold_batchnorm) foldBatchNorm(*model_.net);
 }
 
 namespace {
@@ -70,7 +73,10 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
     if (n > 0) checkImage(image, n);
   }
   if (n == 0) return out;
-  torch::NoGradGuard no_grad;
+  std::optional<c10::InferenceMode> inference;
+  std::optional<torch::NoGradGuard> no_grad;
+  if (options_.inference_mode) inference.emplace();
+  else no_grad.emplace();
   std::vector<torch::Tensor> inputs, geometries;
   for (const RangeImage* image : images) {
     auto [input, geometry] = imageTensors(*image);
@@ -134,7 +140,10 @@ std::vector<float> NetBackend::smaAttentionLogits(const std::vector<float>& cell
     throw Error("smaAttentionLogits: " + std::to_string(cell_features.size()) + " feature values for " +
                 std::to_string(n) + " cells of width " + std::to_string(F));
   if (n == 0) return {};
-  torch::NoGradGuard no_grad;
+  std::optional<c10::InferenceMode> inference;
+  std::optional<torch::NoGradGuard> no_grad;
+  if (options_.inference_mode) inference.emplace();
+  else no_grad.emplace();
   const auto f = torch::from_blob(const_cast<float*>(cell_features.data()),
                                   {static_cast<int64_t>(n), static_cast<int64_t>(F)}, torch::kFloat);
   const auto l = model_.net->smaLogits(torch::nan_to_num(f, 0.0, 0.0, 0.0)).contiguous();
@@ -142,8 +151,10 @@ std::vector<float> NetBackend::smaAttentionLogits(const std::vector<float>& cell
 }
 
 void NetBackend::setNumberOfThreads(int threads) {
-  const unsigned hw = std::thread::hardware_concurrency();
-  torch::set_num_threads(threads > 0 ? threads : static_cast<int>(hw ? hw : 1));
+  const int n = threads > 0 ? threads : availableCores();
+  // LibTorch's count is process-wide; setting it is not free (OpenMP, MKL and pthreadpool are
+  // told), so only when it changes.
+  if (torch::get_num_threads() != n) torch::set_num_threads(n);
 }
 
 std::unique_ptr<SemanticBackend> loadModel(const std::string& path) {

@@ -45,7 +45,7 @@ torch::Tensor resizeTo(const torch::Tensor& x, int64_t height, int64_t width) {
 
 // ---------------------------------------------------------------------------------------
 ConvBnActImpl::ConvBnActImpl(int in, int out, int kernel, int stride, int dilation, bool relu)
-    : relu_(relu) {
+    : relu_(relu), stride_(stride), padding_(dilation * (kernel / 2)), dilation_(dilation) {
   conv_ = register_module("conv", torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel)
                                                         .stride(stride)
                                                         .padding(dilation * (kernel / 2))
@@ -55,8 +55,34 @@ ConvBnActImpl::ConvBnActImpl(int in, int out, int kernel, int stride, int dilati
 }
 
 torch::Tensor ConvBnActImpl::forward(const torch::Tensor& x) {
+  if (folded_weight_.defined() && !is_training() && !torch::GradMode::is_enabled()) {
+    auto y = torch::conv2d(x.contiguous(kChannelsLast), folded_weight_, folded_bias_, stride_, padding_, dilation_);
+    return relu_ ? torch::relu_(y) : y;
+  }
   auto y = detail::batchNorm(*bn_, conv_(x.contiguous(kChannelsLast)));
   return relu_ ? torch::relu(y) : y;
+}
+
+void ConvBnActImpl::foldBatchNorm() {
+  torch::NoGradGuard no_grad;
+  const auto scale = bn_->weight / torch::sqrt(bn_->running_var + bn_->options.eps());
+  folded_weight_ = (conv_->weight * scale.view({-1, 1, 1, 1})).contiguous(kChannelsLast);
+  folded_bias_ = (bn_->bias - bn_->running_mean * scale).contiguous();
+}
+
+void ConvBnActImpl::unfoldBatchNorm() {
+  folded_weight_ = torch::Tensor();
+  folded_bias_ = torch::Tensor();
+}
+
+int foldBatchNorm(torch::nn::Module& module) {
+  int n = 0;
+  for (const auto& m : module.modules())
+    if (auto c = std::dynamic_pointer_cast<ConvBnActImpl>(m)) {
+      c->foldBatchNorm();
+      ++n;
+    }
+  return n;
 }
 
 // ---------------------------------------------------------------------------------------

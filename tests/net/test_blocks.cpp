@@ -230,3 +230,66 @@ TEST(Blocks, ConfigValidation) {
   EXPECT_THROW(parseNeighbourhoodShape("hexagon"), pcl_smac::Error);
   EXPECT_EQ(parseNeighbourhoodShape("square-dilated"), NeighbourhoodShape::SquareDilated);
 }
+
+namespace {
+// BatchNorm statistics and affine parameters far from the initial ones, so that folding
+// them is visible.
+void randomiseBatchNorm(torch::nn::Module& m) {
+  torch::NoGradGuard ng;
+  for (auto& b : m.named_buffers())
+    if (b.key().find("running_mean") != std::string::npos) b.value().normal_(0.0, 0.5);
+    else if (b.key().find("running_var") != std::string::npos) b.value().uniform_(0.2, 3.0);
+  for (auto& p : m.named_parameters())
+    if (p.key().find("bn.") != std::string::npos) p.value().uniform_(0.5, 1.5);
+}
+}  // namespace
+
+TEST(Blocks, FoldedBatchNormGivesTheSameNetworkOutputs) {
+  torch::manual_seed(3);
+  NetConfig c;
+  c.base_width = 4;
+  SmacNet net(c);
+  randomiseBatchNorm(*net);
+  net->eval();
+  const auto x = randomCL({1, 6, 16, 64}), g = randomCL({1, 5, 16, 64});
+  torch::NoGradGuard ng;
+  const NetOutput reference = net->forward(x, g);
+  EXPECT_GT(foldBatchNorm(*net), 20);
+  const NetOutput folded = net->forward(x, g);
+  EXPECT_LT((folded.logits - reference.logits).abs().max().item<float>(), 1e-4f);
+  EXPECT_LT((folded.offsets - reference.offsets).abs().max().item<float>(), 1e-4f);
+  EXPECT_FALSE(torch::equal(folded.logits, reference.logits));  // the folded path did run
+  EXPECT_TRUE(folded.logits.is_contiguous(kCL));
+}
+
+TEST(Blocks, FoldedBatchNormLeavesTrainingAndGradientsAlone) {
+  torch::manual_seed(4);
+  ConvBnAct plain(8, 16, 3, 2, 1), folded(8, 16, 3, 2, 1);
+  randomiseBatchNorm(*plain);
+  {
+    torch::NoGradGuard ng;
+    for (std::size_t i = 0; i < plain->parameters().size(); ++i)
+      folded->parameters()[i].copy_(plain->parameters()[i]);
+    for (std::size_t i = 0; i < plain->buffers().size(); ++i) folded->buffers()[i].copy_(plain->buffers()[i]);
+  }
+  folded->eval();
+  folded->foldBatchNorm();
+  EXPECT_TRUE(folded->folded());
+  const auto x = randomCL({2, 8, 12, 20});
+  // Eval with gradients (the trainer's eval-mode losses): the two layers, gradients flow.
+  plain->eval();
+  const auto with_grad = folded(x);
+  EXPECT_TRUE(with_grad.requires_grad());
+  EXPECT_TRUE(torch::equal(with_grad, plain(x)));
+  // Training mode: batch statistics, running statistics updated, exactly as unfolded.
+  plain->train();
+  folded->train();
+  {
+    torch::NoGradGuard ng;
+    EXPECT_TRUE(torch::equal(folded(x), plain(x)));
+  }
+  for (std::size_t i = 0; i < plain->buffers().size(); ++i)
+    EXPECT_TRUE(torch::equal(folded->buffers()[i], plain->buffers()[i]));
+  folded->unfoldBatchNorm();
+  EXPECT_FALSE(folded->folded());
+}

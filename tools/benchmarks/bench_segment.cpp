@@ -5,6 +5,10 @@
 // getLastResult() and the table gives their medians, with the wall and process CPU time of the
 // whole segment() call.
 //   segment               the facade as a user builds it (model file, setNumberOfThreads).
+//   segment/vs_reference  the same facade and one whose backend runs the network without the
+//                         inference optimisations (NetBackend::InferenceOptions::reference()),
+//                         called alternately within each iteration so that both see the same
+//                         machine load; ratios per stage, and whether the labels are identical.
 // Options: --runs=N (default 11), --threads=N (setNumberOfThreads; default 0 = all cores),
 // --model=PATH (default the shipped data/models/default.smac), --scan=PATH (.bin).
 #include <chrono>
@@ -22,6 +26,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
+#include "pcl_smac/net/backend.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 
 using namespace pcl_smac;
@@ -72,6 +77,7 @@ const std::vector<std::string> kKeys{"projection", "network",      "instances", 
                                      "post_network", "stages_total", "segment_wall", "segment_cpu"};
 
 std::map<std::string, Samples> g_samples;  // configuration -> samples
+bool g_same_labels = true;
 
 /// One timed segment() call; returns the labels.
 std::vector<std::uint32_t> timedSegment(Segmentation& seg, Samples& s) {
@@ -111,6 +117,27 @@ void BM_Segment(benchmark::State& state) {
   setCounters(state, s);
 }
 
+void BM_SegmentVsReference(benchmark::State& state) {
+  auto fast = makeFacade();
+  auto reference = makeFacade();
+  const int classes = ClassConfig::loadDefault().numClasses();
+  reference->setSemanticBackend(std::make_shared<net::NetBackend>(
+      net::readModel(modelPath(), classes), "reference", net::NetBackend::InferenceOptions::reference()));
+  Samples warm_up;
+  timedSegment(*fast, warm_up);
+  timedSegment(*reference, warm_up);
+  Samples& f = g_samples["fast"];
+  Samples& r = g_samples["reference"];
+  for (auto _ : state) {
+    const auto a = timedSegment(*reference, r);
+    const auto b = timedSegment(*fast, f);
+    g_same_labels = g_same_labels && a == b;
+    state.SetIterationTime(f.ms["segment_wall"].back() / 1000.0);
+  }
+  setCounters(state, f);
+  state.counters["same_labels"] = g_same_labels ? 1 : 0;
+}
+
 void printTables() {
   std::printf("\n## segment(), %s (%zu points), %s, setNumberOfThreads(%d), median of %d calls after one warm-up "
               "(ms)\n\n| configuration |",
@@ -123,6 +150,14 @@ void printTables() {
     std::printf("| %s |", name.c_str());
     for (const auto& key : kKeys) std::printf(" %.1f |", s.m(key));
     std::printf("\n");
+  }
+  if (g_samples.count("fast") && g_samples.count("reference")) {
+    std::printf("\nreference / fast, ratio of medians (same process, alternating calls):");
+    for (const auto& key : kKeys) {
+      const double fast = g_samples["fast"].m(key);
+      std::printf(" %s %.2fx;", key.c_str(), fast > 0 ? g_samples["reference"].m(key) / fast : 0.0);
+    }
+    std::printf(" labels identical in every call: %s\n", g_same_labels ? "yes" : "NO");
   }
 }
 
@@ -138,6 +173,10 @@ int main(int argc, char** argv) {
   try {
     scan();
     benchmark::RegisterBenchmark("segment", BM_Segment)
+        ->Iterations(g_runs)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("segment/vs_reference", BM_SegmentVsReference)
         ->Iterations(g_runs)
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond);

@@ -14,13 +14,22 @@
 
 namespace pcl_smac::net {
 
+/// How NetBackend::predict() runs the network. The default is the fast path; reference() is
+/// the plain eval-mode network under NoGradGuard, the baseline benchmarks and tests compare with.
+struct NetInferenceOptions {
+  bool fold_batchnorm = true;  ///< BatchNorm folded into the convolutions at construction
+  bool inference_mode = true;  ///< c10::InferenceMode instead of NoGradGuard
+  static NetInferenceOptions reference() { return {false, false}; }
+};
+
 /// SmacNet behind SemanticBackend: predict() runs the network on a range image
 /// (channels_last, no autograd) and returns the per-pixel argmax, offsets and SMA
 /// features; smaAttentionLogits() runs SMA's MLP.
 class NetBackend : public SemanticBackend {
  public:
+  using InferenceOptions = NetInferenceOptions;
   /// Takes a loaded model; `name` is shown by name().
-  NetBackend(LoadedModel model, std::string name);
+  NetBackend(LoadedModel model, std::string name, InferenceOptions options = InferenceOptions());
   std::string name() const override { return name_; }
   SensorParams sensor() const override { return model_.info.sensor; }
   PixelPrediction predict(const RangeImage& image) override;
@@ -36,13 +45,18 @@ class NetBackend : public SemanticBackend {
   std::size_t estimateBatchBytes(std::size_t batch, int height, int width) override;
   bool hasSmaHead() const override { return true; }
   std::vector<float> smaAttentionLogits(const std::vector<float>& cell_features, std::size_t n) override;
+  /// LibTorch's intra-op threads; 0 = every core the process may run on (its CPU affinity).
   void setNumberOfThreads(int threads) override;
   const ModelInfo& info() const { return model_.info; }
+  const InferenceOptions& options() const { return options_; }
+  /// The network (eval mode). With fold_batchnorm its ConvBnActs hold folded weights: after
+  /// changing weights or BatchNorm statistics through it, call foldBatchNorm(*network()) again.
   SmacNet& network() { return model_.net; }
 
  private:
   LoadedModel model_;
   std::string name_;
+  InferenceOptions options_;
   std::map<int, std::pair<int, std::size_t>> peak_by_height_;  ///< height -> (calibration width, peak bytes)
 };
 

@@ -24,13 +24,27 @@ class ConvBnActImpl : public torch::nn::Module {
  public:
   ConvBnActImpl(int in, int out, int kernel, int stride = 1, int dilation = 1, bool relu = true);
   torch::Tensor forward(const torch::Tensor& x);
+  /// Folds the BatchNorm's running statistics and affine parameters into a copy of the
+  /// convolution's weights and a bias (channels_last), used by forward() in eval mode
+  /// without gradients only; training and eval with gradients keep the two layers. The copy
+  /// is not a parameter (never saved, never trained): call it again after the weights or the
+  /// statistics change, or unfoldBatchNorm() to drop it.
+  void foldBatchNorm();
+  void unfoldBatchNorm();
+  bool folded() const { return folded_weight_.defined(); }
 
  private:
   torch::nn::Conv2d conv_{nullptr};
   torch::nn::BatchNorm2d bn_{nullptr};
   bool relu_;
+  int stride_, padding_, dilation_;
+  torch::Tensor folded_weight_, folded_bias_;
 };
 TORCH_MODULE(ConvBnAct);
+
+/// foldBatchNorm() on every ConvBnAct of `module` (inference: NetBackend does it at load);
+/// returns how many were folded.
+int foldBatchNorm(torch::nn::Module& module);
 
 /// The number of geometry channels CLSA reads per pixel: x, y, z, range, occupancy.
 constexpr int kGeometryChannels = 5;
