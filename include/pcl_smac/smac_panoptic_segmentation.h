@@ -126,7 +126,8 @@ class SMACPanopticSegmentation : public PCLBase<PointT> {
   void setParameters(const pcl_smac::PanopticParams& params) { params_ = params; invalidate(); }
   const pcl_smac::PanopticParams& getParameters() const { return params_; }
 
-  /// Threads for the network; 0 (default) = all cores.
+  /// Threads for the network and the KNN vote; 0 (default) = every core the process may run
+  /// on (its CPU affinity).
   void setNumberOfThreads(unsigned int nr_threads = 0) { threads_ = nr_threads; }
   unsigned int getNumberOfThreads() const { return threads_; }
 

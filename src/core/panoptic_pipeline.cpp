@@ -58,7 +58,7 @@ std::vector<std::uint32_t> instancesToPixels(const RangeImage& image, const Fore
 
 PointLabels labelPoints(const RangeImage& image, const Cloud& cloud, const std::vector<int>& pixel_semantic,
                         const std::vector<std::uint32_t>& pixel_instance, bool use_knn, const KnnParams& knn,
-                        bool lost_only) {
+                        bool lost_only, int threads) {
   const std::size_t P = image.pixelCount();
   if (pixel_semantic.size() != P || pixel_instance.size() != P)
     throw Error("labelPoints: per-pixel labels do not match the range image");
@@ -88,7 +88,7 @@ PointLabels labelPoints(const RangeImage& image, const Cloud& cloud, const std::
   std::vector<int> point_joint = pixelLookupLabels(image, joint);
   if (use_knn && pairs.size() > 1) {
     if (!lost_only) {
-      point_joint = knnLabelTransfer(image, cloud, joint, static_cast<int>(pairs.size()), knn);
+      point_joint = knnLabelTransfer(image, cloud, joint, static_cast<int>(pairs.size()), knn, threads);
     } else if (!image.lost_points.empty()) {
       // The KNN vote for the points that lost their pixel only: an image view with the
       // same ranges in which every other point is "skipped".
@@ -98,7 +98,7 @@ PointLabels labelPoints(const RangeImage& image, const Cloud& cloud, const std::
       lost.range = image.range;
       lost.point_pixel.assign(image.point_pixel.size(), -1);
       for (const std::int32_t i : image.lost_points) lost.point_pixel[i] = image.point_pixel[i];
-      const std::vector<int> voted = knnLabelTransfer(lost, cloud, joint, static_cast<int>(pairs.size()), knn);
+      const std::vector<int> voted = knnLabelTransfer(lost, cloud, joint, static_cast<int>(pairs.size()), knn, threads);
       for (const std::int32_t i : image.lost_points) point_joint[i] = voted[i];
     }
   }
@@ -207,12 +207,17 @@ void PanopticPipeline::finish(const Cloud& cloud, const RangeImage& image, const
   r.instance_ms = msSince(t);
   const std::vector<std::uint32_t> pixel_instance = instancesToPixels(image, fg, ids);    // back to pixels
   r.points = labelPoints(image, cloud, prediction.semantic, pixel_instance, params_.use_knn, params_.knn,  // every point
-                         params_.knn_lost_points_only);
+                         params_.knn_lost_points_only, threads_);
   r.instance_count = removeSmallInstances(r.points.instance, params_.min_points_per_instance);
   majorityVote(r.points.semantic, r.points.instance, params_.vote_min_share);             // fusion
   r.labels = encodeLabels(r.points, classes_);                                            // raw | inst << 16
   r.labelling_ms = msSince(t);
   r.foreground_pixels = fg.pixels.size();
+}
+
+void PanopticPipeline::setNumberOfThreads(int threads) {
+  threads_ = std::max(0, threads);
+  backend_->setNumberOfThreads(threads_);
 }
 
 std::size_t PanopticPipeline::estimateBatchBytes(std::size_t batch, std::size_t points) const {

@@ -1,6 +1,10 @@
+#include <random>
+
 #include <gtest/gtest.h>
 
+#include "pcl_smac/core/data_paths.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/io.h"
 #include "pcl_smac/core/knn.h"
 #include "test_support.h"
 
@@ -83,4 +87,73 @@ TEST(Knn, SkippedPointsGetZeroAndBadParametersThrow) {
   bad.window = 4;
   EXPECT_THROW(knnLabelTransfer(img, c, pixel_labels, 4, bad), Error);
   EXPECT_THROW(knnLabelTransfer(img, c, std::vector<int>(3), 4), Error);
+}
+
+namespace {
+
+// Pixel labels with many joint ids (the pipeline votes on (class, instance) pairs).
+std::vector<int> patchLabels(const RangeImage& img, int labels, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, labels - 1);
+  std::vector<int> out(img.pixelCount(), 0);
+  // Patches of 7 x 11 pixels, so windows see label borders as well as uniform areas.
+  std::vector<int> patch((img.height / 7 + 1) * (img.width / 11 + 1));
+  for (int& p : patch) p = pick(rng);
+  for (int r = 0; r < img.height; ++r)
+    for (int c = 0; c < img.width; ++c)
+      if (img.occupied(r, c)) out[img.index(r, c)] = patch[(r / 7) * (img.width / 11 + 1) + c / 11];
+  return out;
+}
+
+}  // namespace
+
+// The fast vote against the reference implementation on a full HDL-64E scan (the bundled
+// simulated one: always present), with SalsaNext's and CENet's parameters, 1 and 2 threads.
+TEST(Knn, FastPathGivesTheReferenceLabelsOnAFullScan) {
+  Cloud cloud;
+  readBin(dataFile("samples/sim_hdl64.bin"), cloud);
+  const RangeImage img = RangeProjection(SensorParams::hdl64()).project(cloud);
+  ASSERT_GT(img.lost_points.size(), 1000u);
+  const std::vector<int> labels = patchLabels(img, 60, 3);
+  KnnParams cenet;
+  cenet.k = 7;
+  cenet.window = 7;
+  cenet.cutoff = 2.0f;
+  for (const KnnParams& p : {KnnParams(), cenet}) {
+    const std::vector<int> reference = knnLabelTransferReference(img, cloud, labels, 60, p);
+    EXPECT_EQ(knnLabelTransfer(img, cloud, labels, 60, p, 1), reference) << "k " << p.k;
+    EXPECT_EQ(knnLabelTransfer(img, cloud, labels, 60, p, 2), reference) << "k " << p.k;
+    // The vote changes labels (the comparison is not between two pixel lookups).
+    EXPECT_NE(reference, pixelLookupLabels(img, labels));
+  }
+}
+
+// Every neighbour at exactly the point's range: all distances tie, so which k neighbours
+// vote is decided the reference's way.
+TEST(Knn, FastPathBreaksDistanceTiesAsTheReference) {
+  RangeImage img;
+  img.height = 6;
+  img.width = 9;
+  img.range.assign(img.pixelCount(), 5.0f);
+  img.pixel_point.resize(img.pixelCount());
+  Cloud cloud;
+  for (std::size_t q = 0; q < img.pixelCount(); ++q) {
+    pcl::PointXYZI p;
+    p.x = 3.0f;  // range exactly 5
+    p.y = 4.0f;
+    p.z = 0.0f;
+    cloud.push_back(p);
+    img.pixel_point[q] = static_cast<std::int32_t>(q);
+    img.point_pixel.push_back(static_cast<std::int32_t>(q));
+  }
+  std::mt19937 rng(5);
+  std::vector<int> labels(img.pixelCount());
+  for (int& l : labels) l = std::uniform_int_distribution<int>(1, 4)(rng);
+  for (const int k : {1, 3, 5, 9}) {
+    KnnParams p;
+    p.k = k;
+    p.window = 3;
+    EXPECT_EQ(knnLabelTransfer(img, cloud, labels, 5, p, 1), knnLabelTransferReference(img, cloud, labels, 5, p))
+        << "k " << k;
+  }
 }

@@ -1,10 +1,13 @@
 // Projection and KNN back-projection on a 123k-point HDL-64E scan: the first real
 // SemanticKITTI frame when ../shared/data is present, else a seeded synthetic scan of
 // the same size. Baseline in the same process: the plain pixel lookup.
+#include <chrono>
 #include <filesystem>
 #include <random>
 
 #include <benchmark/benchmark.h>
+
+#include "bench_support.h"
 
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/knn.h"
@@ -65,6 +68,39 @@ void BM_Knn(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(knnLabelTransfer(img, scan(), labels, 20, p));
 }
 
+// The KNN vote and its reference implementation alternately in each iteration (same load),
+// with 60 joint (class, instance) labels in regions; window and k 5 (SalsaNext) or
+// 7 (CENet); the fast path on state.range(1) threads. Counters: medians and their ratio.
+void BM_KnnVsReference(benchmark::State& state) {
+  const RangeImage img = RangeProjection(SensorParams::hdl64()).project(scan());
+  std::vector<int> labels(img.pixelCount(), 0);
+  // Regions of 8 x 16 pixels, as a scan's (class, instance) labels form regions.
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    labels[p] = img.pixel_point[p] >= 0 ? 1 + static_cast<int>((p / img.width / 8) * 7 + (p % img.width) / 16) % 59 : 0;
+  KnnParams p;
+  p.k = p.window = static_cast<int>(state.range(0));
+  p.cutoff = p.k == 5 ? 1.0f : 2.0f;
+  const int threads = static_cast<int>(state.range(1));
+  std::vector<double> fast, reference;
+  bool same = true;
+  using Clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    const auto a = knnLabelTransferReference(img, scan(), labels, 60, p);
+    const auto t1 = Clock::now();
+    const auto b = knnLabelTransfer(img, scan(), labels, 60, p, threads);
+    const auto t2 = Clock::now();
+    reference.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    fast.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    same = same && a == b;
+    state.SetIterationTime(std::chrono::duration<double>(t2 - t1).count());
+  }
+  state.counters["fast_ms"] = bench_support::median(fast);
+  state.counters["reference_ms"] = bench_support::median(reference);
+  state.counters["speed_up"] = bench_support::median(reference) / bench_support::median(fast);
+  state.counters["same_labels"] = same ? 1 : 0;
+}
+
 void BM_ProjectionPlusKnn(benchmark::State& state) {
   const RangeProjection proj(SensorParams::hdl64());
   for (auto _ : state) {
@@ -79,5 +115,6 @@ void BM_ProjectionPlusKnn(benchmark::State& state) {
 BENCHMARK(BM_Projection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PixelLookup)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Knn)->Arg(5)->Arg(7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KnnVsReference)->Args({5, 1})->Args({5, 2})->Args({7, 1})->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProjectionPlusKnn)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

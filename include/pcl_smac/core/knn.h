@@ -29,9 +29,18 @@ std::vector<int> pixelLookupLabels(const RangeImage& image, const std::vector<in
 /// point's own range), distance |r_k - r_p| * (1 - G_k) with G a normalised Gaussian;
 /// the k nearest within `cutoff` vote over classes 1..num_classes-1. A point with no vote
 /// keeps its pixel's label (the reference returns class 1 there). Skipped points get 0.
-/// `point_ranges` holds each point's range (as computed by the projection).
+/// Runs on `threads` threads (0 = every core). Gives the same labels as
+/// knnLabelTransferReference, faster: the window is read from a padded copy of the image
+/// without bounds tests, the k nearest are kept by insertion and the vote counts the k
+/// labels instead of a vote per label (docs/projection.md).
 std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
                                   const std::vector<int>& pixel_labels, int num_classes,
-                                  const KnnParams& params = KnnParams());
+                                  const KnnParams& params = KnnParams(), int threads = 0);
+
+/// The straightforward implementation of the same vote (a partial sort of the window's
+/// candidates per point, a vote per label), the reference knnLabelTransfer is tested against.
+std::vector<int> knnLabelTransferReference(const RangeImage& image, const Cloud& cloud,
+                                           const std::vector<int>& pixel_labels, int num_classes,
+                                           const KnnParams& params = KnnParams());
 
 }  // namespace pcl_smac

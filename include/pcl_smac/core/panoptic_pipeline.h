@@ -103,9 +103,10 @@ struct PointLabels {
 /// the same neighbours, for every point or (`lost_only`) for the points that lost their
 /// pixel, the others taking their pixel's labels; without it each point takes its pixel's
 /// labels. Skipped (NaN) points get class 0, instance 0.
+/// The KNN vote runs on `threads` threads (0 = every core).
 PointLabels labelPoints(const RangeImage& image, const Cloud& cloud, const std::vector<int>& pixel_semantic,
                         const std::vector<std::uint32_t>& pixel_instance, bool use_knn, const KnnParams& knn,
-                        bool lost_only = false);
+                        bool lost_only = false, int threads = 0);
 /// SemanticKITTI labels: toRaw(class) | instance << 16. Throws when an id exceeds 16 bits.
 std::vector<std::uint32_t> encodeLabels(const PointLabels& labels, const ClassConfig& classes);
 
@@ -143,6 +144,10 @@ class PanopticPipeline {
   const ClassConfig& classes() const { return classes_; }
   const SensorParams& sensor() const { return projection_.sensor(); }
   SemanticBackend& backend() const { return *backend_; }
+  /// Threads for the network (SemanticBackend::setNumberOfThreads) and the KNN vote;
+  /// 0 (default) = every core the process may run on.
+  void setNumberOfThreads(int threads);
+  int numberOfThreads() const { return threads_; }
 
  private:
   /// Everything after the network: foreground, clustering, labels, voting (times from t).
@@ -153,6 +158,7 @@ class PanopticPipeline {
   PanopticParams params_;
   RangeProjection projection_;
   std::unique_ptr<InstanceBackend> instances_;
+  int threads_ = 0;
 };
 
 /// A SemanticBackend that "predicts" the ground truth: the true class of each pixel's point

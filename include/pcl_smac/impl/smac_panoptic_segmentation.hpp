@@ -94,7 +94,7 @@ void SMACPanopticSegmentation<PointT, PointLT>::segment(PointCloudL& output,
     else q.intensity = 0.0f;
   }
   try {
-    backend_->setNumberOfThreads(static_cast<int>(threads_));
+    pipeline_->setNumberOfThreads(static_cast<int>(threads_));
     last_ = pipeline_->segment(cloud);
   } catch (const std::exception& e) {
     PCL_ERROR("[pcl::SMACPanopticSegmentation::segment] %s\n", e.what());
