@@ -414,11 +414,7 @@ int main(int argc, char** argv) {
         ->Iterations(g_runs)
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
-    int n = static_cast<int>(args.size());
-    benchmark::Initialize(&n, args.data());
-    if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    if (bench_support::runBenchmarks(args) != 0) return 2;
     printTables();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_network: error: %s\n", e.what());

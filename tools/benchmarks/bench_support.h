@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <benchmark/benchmark.h>
+
 namespace bench_support {
 
 /// Median of the values (0 for none).
@@ -72,5 +74,16 @@ class Flags {
   std::vector<IntFlag> ints_;
   std::vector<StringFlag> strings_;
 };
+
+/// Google Benchmark on the arguments Flags::take left: initialise, run the registered
+/// benchmarks, shut down. 2 for an argument it does not know, else 0.
+inline int runBenchmarks(std::vector<char*>& args) {
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
 
 }  // namespace bench_support
