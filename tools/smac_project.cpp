@@ -11,6 +11,7 @@
 #include "common/tool_main.h"
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/data_paths.h"
+#include "pcl_smac/core/error.h"
 #include "pcl_smac/core/image_output.h"
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
@@ -65,7 +66,13 @@ int main(int argc, char** argv) {
       fo.classes = classKey(labels, config);
     }
     // The PNG first: the largest file fails first when the disk is full, leaving nothing.
-    writeRangeFigure(renderRangeFigure(panels, fo), output, text_path);
+    RangeFigure figure;
+    try {
+      figure = renderRangeFigure(panels, fo);
+    } catch (const Error& e) {
+      throw fileError(output, e.what());  // the figure cannot be drawn, so this output cannot be written
+    }
+    writeRangeFigure(figure, output, text_path);
     if (!fo.classes.empty()) {
       const std::string csv = classKeyCsv(fo.classes);
       writeFileAtomic(key_path, csv.data(), csv.size());

@@ -228,7 +228,13 @@ void writeRangeImages(const std::string& path, const sim::RangeImageStatistics& 
   const std::vector<RangeFigurePanel> panels{
       {"real: the first scan of --real", colorizeRange(real.firstImage())},
       {"simulated: " + sensor_name + ", seed " + std::to_string(seed), colorizeRange(simu.firstImage())}};
-  writeRangeFigure(renderRangeFigure(panels, fo), path, tools::withSuffix(path, "_text.txt"));
+  RangeFigure figure;
+  try {
+    figure = renderRangeFigure(panels, fo);
+  } catch (const Error& e) {
+    throw fileError(path, e.what());  // the figure cannot be drawn, so this output cannot be written
+  }
+  writeRangeFigure(figure, path, tools::withSuffix(path, "_text.txt"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <string>
 
 #include "pcl_smac/core/atomic_file.h"
 #include "pcl_smac/core/error.h"
@@ -168,6 +169,24 @@ void drawFigure(const PlotFigure& f, double dpi) {
   }
 }
 
+// PLplot reads its driver table through a temporary file; when that file cannot be written
+// (a full disk, a file-size limit) a device is missing and plinit() would end the process.
+// Refuse with an error instead.
+void requireDevice(const char* name) {
+  const int kMaxDevices = 64;
+  const char* menus[kMaxDevices];
+  const char* names[kMaxDevices];
+  const char** menu_list = menus;
+  const char** name_list = names;
+  int n = kMaxDevices;
+  plgDevs(&menu_list, &name_list, &n);
+  for (int i = 0; i < n; ++i)
+    if (names[i] && std::string(names[i]) == name) return;
+  throw Error(std::string("cannot draw: PLplot's '") + name +
+              "' device is unavailable (its driver table is read through a temporary file: disk full or a "
+              "file-size limit?)");
+}
+
 void checkFigure(const PlotFigure& f) {
   if (f.panels.empty()) throw Error("plot '" + f.title + "': no panels");
   if (f.width < 400 || f.panel_height < 150) throw Error("plot '" + f.title + "': figure too small");
@@ -180,6 +199,7 @@ RgbImage drawPlot(const PlotFigure& figure) {
   RgbImage img(figure.width, figureHeight(figure));
   std::fill(img.rgb.begin(), img.rgb.end(), std::uint8_t{255});
   const std::lock_guard<std::mutex> lock(plplotLock());
+  requireDevice("memcairo");
   plsdev("memcairo");
   plsmem(img.width, img.height, img.rgb.data());
   plinit();
@@ -197,6 +217,7 @@ std::string plotSvg(const PlotFigure& figure) {
   close(fd);
   {
     const std::lock_guard<std::mutex> lock(plplotLock());
+    requireDevice("svg");
     plsdev("svg");
     plsfnam(path.c_str());
     const std::string geometry = std::to_string(figure.width) + "x" + std::to_string(figureHeight(figure));
@@ -271,6 +292,7 @@ struct ImageCanvas::State {
 ImageCanvas::ImageCanvas(RgbImage& image) : state_(std::make_unique<State>()), image_(image) {
   if (image.width < 2 || image.height < 2) throw Error("ImageCanvas: empty image");
   state_->width = image.width, state_->height = image.height;
+  requireDevice("memcairo");
   plsdev("memcairo");
   plsmem(image.width, image.height, image.rgb.data());
   plinit();

@@ -33,11 +33,12 @@ void drawDepthKey(ImageCanvas& canvas, TextRecorder& text, const PixelBox& k, fl
   canvas.rectangle(k.x0, k.y0, k.x1, k.y1, detail::kInk, 1);
   text(k.x0 + 10, k.y0 + 18, "depth [m]", 13);
   const double bar_x0 = k.x0 + 14, bar_x1 = k.x0 + 44, bar_y0 = k.y0 + 40, bar_y1 = k.y1 - 40;
-  for (int y = static_cast<int>(bar_y0); y < static_cast<int>(bar_y1); ++y) {
-    const double t = (y - bar_y0) / (bar_y1 - bar_y0);  // sqrt(d / max)
-    canvas.fill(bar_x0, y, bar_x1, y + 1, depthColour(static_cast<float>(t * t) * max_range, max_range));
+  const int rows = static_cast<int>(bar_y1 - bar_y0);
+  for (int k = 0; k < rows; ++k) {
+    const double t = static_cast<double>(k) / (rows - 1);  // sqrt(d / max): 0 m at the top, max at the bottom
+    canvas.fill(bar_x0, bar_y0 + k, bar_x1, bar_y0 + k + 1, depthColour(static_cast<float>(t * t) * max_range, max_range));
   }
-  canvas.rectangle(bar_x0, bar_y0, bar_x1, bar_y1, detail::kInk, 0.5);
+  canvas.rectangle(bar_x0 - 1, bar_y0 - 1, bar_x1 + 1, bar_y0 + rows + 1, detail::kInk, 0.5);
   for (const double d : {0.0, 5.0, 10.0, 20.0, 40.0, 80.0, 160.0}) {
     if (d > max_range) break;
     const double y = bar_y0 + std::sqrt(d / max_range) * (bar_y1 - bar_y0);
