@@ -8,6 +8,7 @@
 
 #include "pcl_smac/core/io.h"
 #include "test_support.h"
+#include "tools/png_header.h"
 #include "tools/tool_runner.h"
 
 using namespace pcl_smac;
@@ -31,10 +32,10 @@ TEST(SmacProject, WritesAPngAndReportsCounts) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("500 points"), std::string::npos) << r.output;
   ASSERT_TRUE(std::filesystem::exists(dir.file("s.png")));
-  std::ifstream png(dir.file("s.png"), std::ios::binary);
-  char sig[8];
-  png.read(sig, 8);
-  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  // The figure: both 64 x 2048 images (rows drawn 4 pixels tall) and the key column beside them.
+  const auto [width, height] = pcl_smac_test::pngSize(dir.file("s.png"));
+  EXPECT_GT(width, 2048u + 250u);
+  EXPECT_GT(height, 2u * 64u * 4u);
   // The figure's text twin and class key: every class of the scan with the count printed.
   std::ifstream text(dir.file("s_text.txt"));
   const std::string texts(std::istreambuf_iterator<char>(text), {});
