@@ -85,8 +85,10 @@ GroupRun runGroup(const std::vector<std::string>& args, const ScratchDir& dir, c
 double worstRelativeDifference(pcl_smac::net::SmacNet& a, pcl_smac::net::SmacNet& b, std::string& worst_name,
                                double& overall) {
   double worst = 0, diff2 = 0, norm2 = 0;
+  // Held for the loop: operator[] returns a reference into the dict, which must outlive it.
+  const auto b_parameters = b->named_parameters();
   for (const auto& item : a->named_parameters()) {
-    const torch::Tensor& v = b->named_parameters()[item.key()];
+    const torch::Tensor& v = b_parameters[item.key()];
     diff2 += (item.value() - v).to(torch::kDouble).square().sum().item<double>();
     norm2 += v.to(torch::kDouble).square().sum().item<double>();
   }
