@@ -57,7 +57,10 @@ if(PCL_SMAC_SANITIZE)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
   # Line tables are all a sanitizer report needs (file:line in every frame); full debug
   # information of LibTorch's templates would make the sanitizer builds much slower.
-  add_compile_options(-g1)
+  # -O1, as the sanitizers' own documentation advises: their reports and checks are the same,
+  # and the instrumented build of LibTorch's templates compiles in about two thirds of the
+  # time of -O2 (docs/hardening.md, "CI"). Target options (-O0 of the network tests) still win.
+  add_compile_options(-g1 -O1)
 endif()
 
 set(PCL_SMAC_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
