@@ -17,3 +17,19 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/pcl_smacConfigVersion.cma
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/pcl_smacConfig.cmake ${PROJECT_BINARY_DIR}/pcl_smacConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_smac)
+
+# pkg-config files, as PCL ships them (pcl_common.pc, ...): pcl_smac_core and pcl_smac (the
+# facade). The network libraries are for CMake consumers: LibTorch has no pkg-config file.
+# A shared facade needs nothing more at the consumer's link; a static one its network too.
+if(PCL_SMAC_WITH_NET AND NOT BUILD_SHARED_LIBS)
+  set(PCL_SMAC_FACADE_PRIVATE_LIBS "-lpcl_smac_net")
+else()
+  set(PCL_SMAC_FACADE_PRIVATE_LIBS "")
+endif()
+# Relocatable: the prefix is found from the file's own place (cmake --install --prefix DIR).
+file(RELATIVE_PATH PCL_SMAC_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" PCL_SMAC_PC_TO_PREFIX "${PCL_SMAC_PC_TO_PREFIX}")
+foreach(pc pcl_smac_core pcl_smac)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

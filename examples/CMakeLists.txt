@@ -1,5 +1,16 @@
-# Example programs for PCL users; each registers itself in examples/*.cmake.
-file(GLOB PCL_SMAC_EXAMPLE_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(fragment ${PCL_SMAC_EXAMPLE_FRAGMENTS})
-  include(${fragment})
-endforeach()
+# Programs on the facade: smac_segment and smac_infer (installed), the drop-in example that
+# the README shows, and the screenshot helper of scripts/pcl_viewer_check.sh (needs PCL's
+# visualization component).
+pcl_smac_tool(smac_segment SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/smac_segment.cpp LIBS pcl_smac_facade)
+pcl_smac_tool(smac_infer SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/smac_infer.cpp LIBS pcl_smac_facade)
+
+add_executable(smac_drop_in smac_drop_in.cpp)
+target_link_libraries(smac_drop_in PRIVATE pcl_smac::pcl_smac)
+pcl_smac_set_warnings(smac_drop_in)
+
+find_package(PCL 1.10 QUIET COMPONENTS common io visualization)
+if(PCL_VISUALIZATION_FOUND)
+  add_executable(smac_screenshot smac_screenshot.cpp)
+  target_link_libraries(smac_screenshot PRIVATE pcl_smac_core pcl_common pcl_io pcl_visualization)
+  pcl_smac_set_warnings(smac_screenshot)
+endif()

@@ -25,11 +25,9 @@ pcl_smac_fuzzer(fuzz_read_pcd LIBS pcl_smac_core)
 pcl_smac_fuzzer(fuzz_range_projection LIBS pcl_smac_core)
 pcl_smac_fuzzer(fuzz_panoptic_params LIBS pcl_smac_core)
 
-# Further parsers register their targets in fuzz/*.cmake fragments (e.g. the model
-# file loader of pcl_smac_net), each guarded by the library target it needs.
-file(GLOB PCL_SMAC_FUZZ_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(fragment ${PCL_SMAC_FUZZ_FRAGMENTS})
-  include(${fragment})
-endforeach()
+# The model file loader is the network library's.
+if(PCL_SMAC_WITH_NET)
+  pcl_smac_fuzzer(fuzz_model_file LIBS pcl_smac_net)
+endif()
 
 add_custom_target(pcl_smac_fuzzers DEPENDS ${PCL_SMAC_FUZZERS})

@@ -1,11 +1,25 @@
-# The layers, one library each: core (no LibTorch), sim (Embree), net (LibTorch), and
-# the PCL facade that ties them together.
+# The layers, one library each (docs/architecture.md):
+#   pcl_smac_core    formats, projection, BEV, clustering, pipeline, evaluation (no LibTorch)
+#   pcl_smac_sim     the scene simulator (Embree)                      PCL_SMAC_WITH_SIM
+#   pcl_smac_net     network inference: model, blocks, CLSA kernels,   PCL_SMAC_WITH_NET
+#                    model files, the semantic backend (LibTorch)
+#   pcl_smac_train   training: data, losses, optimisation step,        PCL_SMAC_WITH_NET
+#                    trainer, data-parallel groups, training plots
+#   pcl_smac_facade  pcl::SMACPanopticSegmentation; links pcl_smac_net privately when it is
+#                    built (no training code in its link closure), else takes the user's
+#                    SemanticBackend only.
+# Shared libraries carry the project's version and a SONAME of its major.minor (the ABI may
+# change between minor versions before 1.0).
 
 function(pcl_smac_library name export_name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  list(TRANSFORM ARG_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
   add_library(${name} ${ARG_SOURCES})
   add_library(pcl_smac::${export_name} ALIAS ${name})
-  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name})
+  # No <target>_EXPORTS define: every symbol is exported (no visibility macros), and the
+  # libraries' files then compile with the same flags whether shared or static.
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name} DEFINE_SYMBOL ""
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
@@ -14,9 +28,16 @@ function(pcl_smac_library name export_name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-file(GLOB PCL_SMAC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 pcl_smac_library(pcl_smac_core core
-  SOURCES ${PCL_SMAC_CORE_SOURCES}
+  SOURCES
+    core/atomic_file.cpp core/bev_grid.cpp core/data_paths.cpp core/dataset.cpp core/hdbscan.cpp
+    core/image_output.cpp core/instance_backends.cpp core/io.cpp core/knn.cpp core/labels.cpp
+    core/laser_fit.cpp core/laser_runs.cpp core/limits.cpp core/mean_shift.cpp core/memory_budget.cpp
+    core/panoptic_evaluator.cpp core/panoptic_figure.cpp core/panoptic_params.cpp
+    core/panoptic_pipeline.cpp core/panoptic_render.cpp core/panoptic_report.cpp
+    core/pcd_header_guard.cpp core/plot.cpp core/radius_bfs.cpp core/range_figure.cpp
+    core/range_projection.cpp core/read_file.cpp core/semantic_backend.cpp core/sensor.cpp
+    core/sensor_calibration.cpp core/sma.cpp core/threads.cpp core/voting.cpp core/yaml_fields.cpp
   PUBLIC_LIBS pcl_common pcl_io pcl_kdtree pcl_search pcl_filters pcl_segmentation Eigen3::Eigen
               Threads::Threads
   PRIVATE_LIBS yaml-cpp TBB::tbb PkgConfig::PLPLOT)
@@ -24,25 +45,24 @@ target_compile_definitions(pcl_smac_core PRIVATE
   PCL_SMAC_SOURCE_DATA_DIR="${PCL_SMAC_SOURCE_DATA_DIR}"
   PCL_SMAC_INSTALL_DATA_DIR="${PCL_SMAC_INSTALL_DATA_DIR}")
 
-file(GLOB PCL_SMAC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
-if(PCL_SMAC_SIM_SOURCES)
+if(PCL_SMAC_WITH_SIM)
   pcl_smac_library(pcl_smac_sim sim
-    SOURCES ${PCL_SMAC_SIM_SOURCES}
+    SOURCES
+      sim/backdrop.cpp sim/domain_randomization.cpp sim/lidar_model.cpp sim/mesh.cpp
+      sim/ray_caster.cpp sim/road.cpp sim/scan_statistics.cpp sim/scene_generator.cpp
+      sim/shape_statistics.cpp sim/simulator.cpp sim/thing_models.cpp
     PUBLIC_LIBS pcl_smac_core
     PRIVATE_LIBS embree TBB::tbb)
 endif()
 
-file(GLOB PCL_SMAC_NET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp)
-if(PCL_SMAC_NET_SOURCES)
+if(PCL_SMAC_WITH_NET)
   pcl_smac_library(pcl_smac_net net
-    SOURCES ${PCL_SMAC_NET_SOURCES}
-    PUBLIC_LIBS pcl_smac_core ${TORCH_LIBRARIES}
-    PRIVATE_LIBS yaml-cpp)
-  if(TARGET pcl_smac_sim)
-    target_link_libraries(pcl_smac_net PUBLIC pcl_smac_sim)
-  endif()
-  # LibTorch's headers dominate the compile time of every file of the library: parse them
-  # once per build (the tests do the same).
+    SOURCES
+      net/backend.cpp net/batch_norm_hook.cpp net/blocks.cpp net/clsa_kernels.cpp
+      net/image_tensors.cpp net/model_io.cpp net/net_config.cpp net/sma_torch.cpp net/smac_net.cpp
+    PUBLIC_LIBS pcl_smac_core ${TORCH_LIBRARIES})
+  # LibTorch's headers dominate the compile time of every file of the network libraries:
+  # parse them once per build (the tests do the same).
   target_precompile_headers(pcl_smac_net PRIVATE <torch/torch.h>)
   # The fused CLSA kernel's exp loop vectorises only when the compiler may assume that
   # float compares and conversions do not trap (they do not: no FP exceptions are enabled).
@@ -51,17 +71,22 @@ if(PCL_SMAC_NET_SOURCES)
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/net/clsa_kernels.cpp PROPERTIES
       COMPILE_OPTIONS -fno-trapping-math SKIP_PRECOMPILE_HEADERS ON)
   endif()
+
+  pcl_smac_library(pcl_smac_train train
+    SOURCES
+      net/batchnorm_adaptation.cpp net/distributed.cpp net/listen_address.cpp net/losses.cpp
+      net/trainer.cpp net/trainer_distributed.cpp net/training_data.cpp net/training_plot.cpp
+      net/training_step.cpp
+    PUBLIC_LIBS pcl_smac_net)
+  target_precompile_headers(pcl_smac_train REUSE_FROM pcl_smac_net)
 endif()
 
-file(GLOB PCL_SMAC_FACADE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pcl/*.cpp)
-if(PCL_SMAC_FACADE_SOURCES)
-  pcl_smac_library(pcl_smac_facade pcl_smac
-    SOURCES ${PCL_SMAC_FACADE_SOURCES}
-    PUBLIC_LIBS pcl_smac_core)
-  # The network is linked privately (no LibTorch in the facade's headers); a build
-  # without it still has the facade, usable with setSemanticBackend().
-  if(TARGET pcl_smac_net)
-    target_link_libraries(pcl_smac_facade PRIVATE pcl_smac_net)
-    target_compile_definitions(pcl_smac_facade PRIVATE PCL_SMAC_HAVE_NET=1)
-  endif()
+pcl_smac_library(pcl_smac_facade pcl_smac
+  SOURCES pcl/smac_panoptic_segmentation.cpp
+  PUBLIC_LIBS pcl_smac_core)
+# The network is linked privately (no LibTorch in the facade's headers); a build without it
+# still has the facade, usable with setSemanticBackend().
+if(PCL_SMAC_WITH_NET)
+  target_link_libraries(pcl_smac_facade PRIVATE pcl_smac_net)
+  target_compile_definitions(pcl_smac_facade PRIVATE PCL_SMAC_HAVE_NET=1)
 endif()

@@ -26,32 +26,20 @@ function(pcl_smac_test_folder folder)
 endfunction()
 
 pcl_smac_test_folder(core LIBS pcl_smac_core)
-if(TARGET pcl_smac_sim)
-  pcl_smac_test_folder(sim LIBS pcl_smac_sim)
-endif()
-if(TARGET pcl_smac_net)
-  pcl_smac_test_folder(net LIBS pcl_smac_net)
-  # LibTorch's headers dominate the compile time of every net test file: parse them once,
-  # and do not optimise the test code itself (the work is in LibTorch and the libraries).
-  if(TARGET pcl_smac_net_tests)
-    target_precompile_headers(pcl_smac_net_tests PRIVATE <torch/torch.h> <gtest/gtest.h>)
-    target_compile_options(pcl_smac_net_tests PRIVATE -O0)
-    # The data-parallel training test runs smac_train processes.
-    target_compile_definitions(pcl_smac_net_tests PRIVATE PCL_SMAC_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
-  endif()
-endif()
-if(TARGET pcl_smac_facade)
-  pcl_smac_test_folder(pcl LIBS pcl_smac_facade)
-  # tests/pcl runs the example programs.
-  if(TARGET pcl_smac_pcl_tests AND TARGET smac_segment AND TARGET smac_infer)
-    add_dependencies(pcl_smac_pcl_tests smac_segment smac_infer)
-  endif()
-endif()
+pcl_smac_test_folder(sim LIBS pcl_smac_sim)
+pcl_smac_test_folder(net LIBS pcl_smac_train pcl_smac_sim)
+# LibTorch's headers dominate the compile time of every net test file: parse them once,
+# and do not optimise the test code itself (the work is in LibTorch and the libraries).
+target_precompile_headers(pcl_smac_net_tests PRIVATE <torch/torch.h> <gtest/gtest.h>)
+target_compile_options(pcl_smac_net_tests PRIVATE -O0)
+# The data-parallel training test runs smac_train processes.
+target_compile_definitions(pcl_smac_net_tests PRIVATE PCL_SMAC_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
+pcl_smac_test_folder(pcl LIBS pcl_smac_facade)
+# tests/pcl runs the example programs.
+add_dependencies(pcl_smac_pcl_tests smac_segment smac_infer)
 pcl_smac_test_folder(tools LIBS pcl_smac_core)
 # Tool tests run the built programs; they find them through this directory.
-if(TARGET pcl_smac_tools_tests)
-  target_compile_definitions(pcl_smac_tools_tests PRIVATE PCL_SMAC_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
-endif()
+target_compile_definitions(pcl_smac_tools_tests PRIVATE PCL_SMAC_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
 
 # The installed package works from another project (configure, build, run a consumer).
 add_test(NAME package_consumer

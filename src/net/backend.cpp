@@ -10,7 +10,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/core/threads.h"
-#include "pcl_smac/net/training_data.h"
+#include "pcl_smac/net/image_tensors.h"
 
 namespace pcl_smac::net {
 

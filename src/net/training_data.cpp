@@ -38,20 +38,6 @@ LabeledScan augment(const LabeledScan& scan, const AugmentParams& params, std::m
   return out;
 }
 
-std::vector<float> geometryChannels(const RangeImage& image) {
-  const std::size_t n = image.pixelCount();
-  std::vector<float> g(n * 5, 0.0f);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (image.pixel_point[i] < 0) continue;
-    g[i * 5 + 0] = image.xyz[i * 3 + 0];
-    g[i * 5 + 1] = image.xyz[i * 3 + 1];
-    g[i * 5 + 2] = image.xyz[i * 3 + 2];
-    g[i * 5 + 3] = image.range[i];
-    g[i * 5 + 4] = 1.0f;
-  }
-  return g;
-}
-
 TrainingExample makeExample(const RangeImage& image, const LabeledScan& scan, const ClassConfig& classes) {
   if (scan.labels.size() != scan.cloud.size())
     throw Error("makeExample: " + std::to_string(scan.labels.size()) + " labels for " +
@@ -197,18 +183,6 @@ Batch collate(const std::vector<TrainingExample>& examples) {
   b.geometry = b.geometry.permute({0, 3, 1, 2});
   b.offset = offset.permute({0, 3, 1, 2});
   return b;
-}
-
-std::pair<torch::Tensor, torch::Tensor> imageTensors(const RangeImage& image) {
-  const int64_t H = image.height, W = image.width;
-  auto input = torch::from_blob(const_cast<float*>(image.input.data()), {1, H, W, 6}, torch::kFloat)
-                   .clone()
-                   .permute({0, 3, 1, 2});
-  const auto g = geometryChannels(image);
-  auto geometry = torch::from_blob(const_cast<float*>(g.data()), {1, H, W, 5}, torch::kFloat)
-                      .clone()
-                      .permute({0, 3, 1, 2});
-  return {input, geometry};
 }
 
 }  // namespace pcl_smac::net

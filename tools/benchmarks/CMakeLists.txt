@@ -1,5 +1,7 @@
-# Benchmarks (Google Benchmark). Run with --benchmark_repetitions=N to get medians.
+# Benchmarks (Google Benchmark) of the paths a user calls: projection, evaluator, back-ends,
+# the network and the facade's segment(), the simulator, training steps, and the facade soak.
 find_package(benchmark REQUIRED)
+
 function(pcl_smac_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -9,7 +11,17 @@ function(pcl_smac_benchmark name)
 endfunction()
 
 pcl_smac_benchmark(bench_projection SOURCES bench_projection.cpp)
-file(GLOB PCL_SMAC_BENCH_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-foreach(fragment ${PCL_SMAC_BENCH_FRAGMENTS})
-  include(${fragment})
-endforeach()
+pcl_smac_benchmark(bench_evaluator SOURCES bench_evaluator.cpp)
+target_include_directories(bench_evaluator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+pcl_smac_benchmark(soak_facade SOURCES soak_facade.cpp LIBS pcl_smac_facade)
+if(PCL_SMAC_WITH_SIM)
+  target_link_libraries(soak_facade PRIVATE pcl_smac_sim)
+  target_compile_definitions(soak_facade PRIVATE PCL_SMAC_SOAK_HAVE_SIM=1)
+  pcl_smac_benchmark(bench_simulator SOURCES bench_simulator.cpp LIBS pcl_smac_sim TBB::tbb)
+  pcl_smac_benchmark(bench_backends SOURCES bench_backends.cpp LIBS pcl_smac_sim pcl_smac_facade)
+endif()
+if(PCL_SMAC_WITH_NET)
+  pcl_smac_benchmark(bench_network SOURCES bench_network.cpp LIBS pcl_smac_net)
+  pcl_smac_benchmark(bench_segment SOURCES bench_segment.cpp LIBS pcl_smac_facade pcl_smac_net)
+  pcl_smac_benchmark(bench_training SOURCES bench_training.cpp LIBS pcl_smac_train)
+endif()

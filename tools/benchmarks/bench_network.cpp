@@ -41,7 +41,7 @@
 #include "pcl_smac/core/sma.h"
 #include "pcl_smac/core/voting.h"
 #include "pcl_smac/net/backend.h"
-#include "pcl_smac/net/training_data.h"
+#include "pcl_smac/net/image_tensors.h"
 
 using namespace pcl_smac;
 using namespace pcl_smac::net;

@@ -14,6 +14,7 @@
 #include "pcl_smac/core/io.h"
 #include "pcl_smac/core/labels.h"
 #include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/net/image_tensors.h"
 
 namespace pcl_smac::net {
 
@@ -48,9 +49,6 @@ struct TrainingExample {
   int instanceCount() const { return static_cast<int>(centroids.size() / 2); }
 };
 
-/// The geometry channels of a range image (H*W*5, see TrainingExample::geometry).
-std::vector<float> geometryChannels(const RangeImage& image);
-
 /// Builds the targets of a projected scan. An instance is a thing point with a non-zero
 /// instance id, identified by its full 32-bit label (as the evaluator does); its
 /// centroid is the mean xy of all its points in the cloud.
@@ -78,8 +76,5 @@ struct Batch {
 
 /// Throws pcl_smac::Error when the examples differ in size or the list is empty.
 Batch collate(const std::vector<TrainingExample>& examples);
-
-/// Input and geometry tensors (1 x C x H x W, channels_last) of a range image.
-std::pair<torch::Tensor, torch::Tensor> imageTensors(const RangeImage& image);
 
 }  // namespace pcl_smac::net

@@ -1,5 +1,12 @@
 cmake_minimum_required(VERSION 3.16)
 project(pcl_smac_consumer C CXX)
-find_package(pcl_smac REQUIRED)
+# PCL_SMAC_COMPONENTS: empty = the whole package; "core" = find_package(... COMPONENTS core).
+if(PCL_SMAC_COMPONENTS)
+  find_package(pcl_smac REQUIRED COMPONENTS ${PCL_SMAC_COMPONENTS})
+else()
+  find_package(pcl_smac REQUIRED)
+endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE pcl_smac::core)
+add_executable(consumer_facade facade.cpp)
+target_link_libraries(consumer_facade PRIVATE pcl_smac::pcl_smac)
