@@ -5,8 +5,8 @@
 #include <exception>
 
 #include <pcl/io/pcd_io.h>
-#include <pcl_smac/core/atomic_file.h>
-#include <pcl_smac/core/io.h>
+#include <pcl_smac/core/io/atomic_file.h>
+#include <pcl_smac/core/io/formats.h>
 #include <pcl_smac/smac_panoptic_segmentation.h>
 
 int main(int argc, char** argv) {

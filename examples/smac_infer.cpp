@@ -22,12 +22,13 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/limits.h"
-#include "pcl_smac/core/memory_budget.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/io/limits.h"
+#include "pcl_smac/core/pipeline/memory_budget.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "pcl_smac/facade_support.h"
 
 namespace po = boost::program_options;

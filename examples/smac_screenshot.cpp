@@ -11,8 +11,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/visualization/pcl_visualizer.h>
 
-#include "pcl_smac/core/atomic_file.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/atomic_file.h"
+#include "pcl_smac/core/io/formats.h"
 
 namespace {
 // A complete PNG ends with its IEND chunk; VTK's writer reports no write errors, so a

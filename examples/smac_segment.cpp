@@ -13,10 +13,11 @@
 
 #include "common/parse_options.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
-#include "pcl_smac/core/panoptic_figure.h"
-#include "pcl_smac/core/panoptic_render.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
+#include "pcl_smac/core/eval/panoptic_figure.h"
+#include "pcl_smac/core/eval/panoptic_render.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 
 namespace po = boost::program_options;

@@ -4,7 +4,7 @@
 
 #include "fuzz_support.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/class_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -5,8 +5,8 @@
 
 #include "fuzz_support.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/instance_backends.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/cluster/instance_backends.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 
 #include "fuzz_support.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/knn.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/range/knn.h"
+#include "pcl_smac/core/range/range_projection.h"
 
 using pcl_smac::RangeImage;
 

@@ -5,8 +5,8 @@
 
 #include "fuzz_support.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

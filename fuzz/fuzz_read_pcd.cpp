@@ -3,7 +3,7 @@
 // pcl_smac::Error.
 #include "fuzz_support.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static pcl_smac_fuzz::ScratchFile file(".pcd");

@@ -2,8 +2,8 @@
 // naming the file; a loaded sensor passes validate() and can build a projection.
 #include "fuzz_support.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/range_projection.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/range/range_projection.h"
+#include "pcl_smac/core/range/sensor.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static pcl_smac_fuzz::ScratchFile file(".yaml");

@@ -1,5 +1,7 @@
 # The layers, one library each (docs/architecture.md):
-#   pcl_smac_core    formats, projection, BEV, clustering, pipeline, evaluation (no LibTorch)
+#   pcl_smac_core    one folder per stage (no LibTorch): range/ (sensor, projection, KNN),
+#                    bev/ (grid, SMA, BFS), cluster/ (instance back-ends), pipeline/,
+#                    eval/ (evaluator, reports, figures), io/ (formats, limits, files)
 #   pcl_smac_sim     the scene simulator (Embree)                      PCL_SMAC_WITH_SIM
 #   pcl_smac_net     network inference: model, blocks, CLSA kernels,   PCL_SMAC_WITH_NET
 #                    model files, the semantic backend (LibTorch)
@@ -30,17 +32,23 @@ endfunction()
 
 pcl_smac_library(pcl_smac_core core
   SOURCES
-    core/atomic_file.cpp core/bev_grid.cpp core/data_paths.cpp core/dataset.cpp core/hdbscan.cpp
-    core/image_output.cpp core/instance_backends.cpp core/io.cpp core/knn.cpp core/labels.cpp
-    core/laser_fit.cpp core/laser_runs.cpp core/limits.cpp core/mean_shift.cpp core/memory_budget.cpp
-    core/panoptic_evaluator.cpp core/panoptic_figure.cpp core/panoptic_params.cpp
-    core/panoptic_pipeline.cpp core/panoptic_render.cpp core/panoptic_report.cpp
-    core/pcd_header_guard.cpp core/plot.cpp core/radius_bfs.cpp core/range_figure.cpp
-    core/range_projection.cpp core/read_file.cpp core/semantic_backend.cpp core/sensor.cpp
-    core/sensor_calibration.cpp core/sma.cpp core/threads.cpp core/voting.cpp core/yaml_fields.cpp
+    core/class_config.cpp
+    core/range/sensor.cpp core/range/sensor_calibration.cpp core/range/range_projection.cpp
+    core/range/knn.cpp core/range/laser_runs.cpp core/range/laser_fit.cpp
+    core/bev/bev_grid.cpp core/bev/sma.cpp core/bev/radius_bfs.cpp
+    core/cluster/instance_backends.cpp core/cluster/hdbscan.cpp core/cluster/mean_shift.cpp
+    core/pipeline/panoptic_pipeline.cpp core/pipeline/panoptic_params.cpp core/pipeline/semantic_backend.cpp
+    core/pipeline/oracle_backend.cpp core/pipeline/voting.cpp core/pipeline/threads.cpp
+    core/pipeline/memory_budget.cpp
+    core/eval/panoptic_evaluator.cpp core/eval/panoptic_report.cpp core/eval/panoptic_render.cpp
+    core/eval/panoptic_figure.cpp core/eval/range_figure.cpp core/eval/image_output.cpp core/eval/plot.cpp
+    core/io/formats.cpp core/io/pcd_header_check.cpp core/io/atomic_file.cpp core/io/read_file.cpp
+    core/io/limits.cpp core/io/dataset.cpp core/io/data_paths.cpp core/io/yaml_fields.cpp
   PUBLIC_LIBS pcl_common pcl_io pcl_kdtree pcl_search pcl_filters pcl_segmentation Eigen3::Eigen
               Threads::Threads
   PRIVATE_LIBS yaml-cpp TBB::tbb PkgConfig::PLPLOT)
+# The core's private headers are included as "core/<stage>/<name>.h" from src/.
+target_include_directories(pcl_smac_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pcl_smac_core PRIVATE
   PCL_SMAC_SOURCE_DATA_DIR="${PCL_SMAC_SOURCE_DATA_DIR}"
   PCL_SMAC_INSTALL_DATA_DIR="${PCL_SMAC_INSTALL_DATA_DIR}")
@@ -82,7 +90,7 @@ if(PCL_SMAC_WITH_NET)
 endif()
 
 pcl_smac_library(pcl_smac_facade pcl_smac
-  SOURCES pcl/smac_panoptic_segmentation.cpp
+  SOURCES pcl/smac_panoptic_segmentation.cpp pcl/facade_support.cpp
   PUBLIC_LIBS pcl_smac_core)
 # The network is linked privately (no LibTorch in the facade's headers); a build without it
 # still has the facade, usable with setSemanticBackend().

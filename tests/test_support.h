@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 
 namespace pcl_smac_test {
 

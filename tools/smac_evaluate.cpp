@@ -17,12 +17,12 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/atomic_file.h"
-#include "pcl_smac/core/dataset.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
-#include "pcl_smac/core/panoptic_report.h"
+#include "pcl_smac/core/io/atomic_file.h"
+#include "pcl_smac/core/io/dataset.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
+#include "pcl_smac/core/eval/panoptic_report.h"
 
 namespace fs = std::filesystem;
 namespace po = boost::program_options;

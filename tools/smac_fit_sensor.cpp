@@ -1,7 +1,7 @@
 // smac_fit_sensor: fits a spinning LiDAR from unlabelled real scans in laser order and
 // writes a sensor file that the simulator and the projection read (docs/simulator.md,
 // "Fitted sensor"). Per laser: the elevation cone, the origin height and tilt terms, the
-// firings per revolution (core/laser_fit.h), and the share of returns lost, calibrated
+// firings per revolution (core/range/laser_fit.h), and the share of returns lost, calibrated
 // against simulated scans of the fitted geometry. With labelled frames, also the per-class
 // remission transfer that maps the simulator's remission distribution onto the real one.
 #include <algorithm>
@@ -15,13 +15,13 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/laser_fit.h"
-#include "pcl_smac/core/laser_runs.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/laser_fit.h"
+#include "pcl_smac/core/range/laser_runs.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "pcl_smac/sim/random.h"
 #include "pcl_smac/sim/simulator.h"
 

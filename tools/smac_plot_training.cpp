@@ -11,7 +11,7 @@
 #include "common/parse_options.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/read_file.h"
+#include "pcl_smac/core/io/read_file.h"
 #include "pcl_smac/net/trainer.h"
 #include "pcl_smac/net/training_plot.h"
 

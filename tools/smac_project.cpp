@@ -9,15 +9,15 @@
 #include "common/scan_limit_options.h"
 #include "common/parse_options.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/atomic_file.h"
-#include "pcl_smac/core/data_paths.h"
+#include "pcl_smac/core/io/atomic_file.h"
+#include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/image_output.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_figure.h"
-#include "pcl_smac/core/range_figure.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/eval/image_output.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/eval/panoptic_figure.h"
+#include "pcl_smac/core/eval/range_figure.h"
+#include "pcl_smac/core/range/range_projection.h"
 
 namespace po = boost::program_options;
 using namespace pcl_smac;

@@ -18,10 +18,10 @@
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/atomic_file.h"
-#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/io/atomic_file.h"
+#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/sim/random.h"
 #include "pcl_smac/sim/simulator.h"
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "pcl_smac/core/semantic_backend.h"
+#include "pcl_smac/core/pipeline/semantic_backend.h"
 
 namespace pcl_smac {
 

@@ -24,10 +24,10 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
-#include "pcl_smac/core/semantic_backend.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
+#include "pcl_smac/core/pipeline/semantic_backend.h"
+#include "pcl_smac/core/range/sensor.h"
 
 namespace pcl {
 

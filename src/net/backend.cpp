@@ -8,8 +8,8 @@
 #include <c10/util/ThreadLocalDebugInfo.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/threads.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/pipeline/threads.h"
 #include "pcl_smac/net/image_tensors.h"
 
 namespace pcl_smac::net {

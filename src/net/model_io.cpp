@@ -6,9 +6,9 @@
 
 #include <boost/crc.hpp>
 
-#include "pcl_smac/core/atomic_file.h"
+#include "pcl_smac/core/io/atomic_file.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/read_file.h"
+#include "pcl_smac/core/io/read_file.h"
 #include "header_fields.h"
 
 namespace pcl_smac::net {

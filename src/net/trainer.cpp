@@ -7,9 +7,9 @@
 #include <future>
 #include <sstream>
 
-#include "pcl_smac/core/atomic_file.h"
+#include "pcl_smac/core/io/atomic_file.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/read_file.h"
+#include "pcl_smac/core/io/read_file.h"
 #include "header_fields.h"
 #include "pcl_smac/net/backend.h"
 #include "pcl_smac/net/distributed.h"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <utility>
 
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/sim/random.h"
 #include "pcl_smac/sim/ray_caster.h"
 #include "pcl_smac/sim/scene.h"

@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/class_config.h"
 
 namespace pcl_smac::sim {
 

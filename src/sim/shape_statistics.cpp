@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/class_config.h"
 
 namespace pcl_smac::sim {
 

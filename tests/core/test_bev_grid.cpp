@@ -5,7 +5,7 @@
 #include <map>
 #include <random>
 
-#include "pcl_smac/core/bev_grid.h"
+#include "pcl_smac/core/bev/bev_grid.h"
 #include "pcl_smac/core/error.h"
 
 using pcl_smac::BevGrid;

@@ -6,11 +6,12 @@
 #include <functional>
 #include <string>
 
-#include "pcl_smac/core/bev_grid.h"
+#include "pcl_smac/core/bev/bev_grid.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/instance_backends.h"
-#include "pcl_smac/core/memory_budget.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/cluster/instance_backends.h"
+#include "pcl_smac/core/pipeline/memory_budget.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

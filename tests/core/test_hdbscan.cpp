@@ -11,8 +11,8 @@
 #include <random>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/hdbscan.h"
-#include "pcl_smac/core/instance_backends.h"
+#include "pcl_smac/core/cluster/hdbscan.h"
+#include "pcl_smac/core/cluster/instance_backends.h"
 
 using namespace pcl_smac;
 

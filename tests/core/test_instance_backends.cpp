@@ -8,11 +8,11 @@
 #include <random>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/hdbscan.h"
-#include "pcl_smac/core/instance_backends.h"
-#include "pcl_smac/core/mean_shift.h"
-#include "pcl_smac/core/radius_bfs.h"
-#include "pcl_smac/core/voting.h"
+#include "pcl_smac/core/cluster/hdbscan.h"
+#include "pcl_smac/core/cluster/instance_backends.h"
+#include "pcl_smac/core/cluster/mean_shift.h"
+#include "pcl_smac/core/bev/radius_bfs.h"
+#include "pcl_smac/core/pipeline/voting.h"
 
 using namespace pcl_smac;
 

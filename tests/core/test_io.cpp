@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
 
-#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

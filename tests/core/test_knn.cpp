@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/data_paths.h"
+#include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/knn.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/range/knn.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/laser_runs.h"
+#include "pcl_smac/core/range/laser_runs.h"
 
 using namespace pcl_smac;
 

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/limits.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/io/limits.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

@@ -6,8 +6,8 @@
 #include <random>
 #include <thread>
 
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
 
 using pcl_smac::ClassConfig;
 using pcl_smac::encodePanoptic;

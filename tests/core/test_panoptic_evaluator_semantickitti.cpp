@@ -10,9 +10,9 @@
 #include <random>
 #include <set>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
 #include "support/reference_panoptic_eval.h"
 
 using namespace pcl_smac;

@@ -6,10 +6,10 @@
 
 #include <algorithm>
 
-#include "pcl_smac/core/panoptic_figure.h"
-#include "pcl_smac/core/range_figure.h"
-#include "pcl_smac/core/range_projection.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/eval/panoptic_figure.h"
+#include "pcl_smac/core/eval/range_figure.h"
+#include "pcl_smac/core/range/range_projection.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

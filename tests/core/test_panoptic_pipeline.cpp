@@ -4,9 +4,10 @@
 #include <set>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

@@ -1,8 +1,8 @@
 // Text forms of panoptic results: PyYAML float style, scores.txt keys, JSON, tables.
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_report.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/eval/panoptic_report.h"
 
 using namespace pcl_smac;
 

@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/instance_backends.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/cluster/instance_backends.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "test_support.h"
 
 namespace {

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/plot.h"
-#include "pcl_smac/core/read_file.h"
+#include "pcl_smac/core/eval/plot.h"
+#include "pcl_smac/core/io/read_file.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

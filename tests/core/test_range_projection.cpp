@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/range/range_projection.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

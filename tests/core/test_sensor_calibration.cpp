@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/laser_fit.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/range/laser_fit.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/sma.h"
+#include "pcl_smac/core/bev/sma.h"
 
 using namespace pcl_smac;
 

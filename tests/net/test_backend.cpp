@@ -7,8 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "pcl_smac/net/backend.h"
 #include "test_support.h"
 

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/semantic_backend.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/pipeline/semantic_backend.h"
 #include "pcl_smac/net/backend.h"
 #include "pcl_smac/net/model_io.h"
 

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "pcl_smac/core/bev_grid.h"
-#include "pcl_smac/core/sma.h"
+#include "pcl_smac/core/bev/bev_grid.h"
+#include "pcl_smac/core/bev/sma.h"
 #include "pcl_smac/net/sma_torch.h"
 
 using namespace pcl_smac::net;

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/net/trainer.h"
 #include "test_support.h"
 

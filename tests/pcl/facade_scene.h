@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 #include "test_support.h"
 
 namespace facade_test {

@@ -7,9 +7,10 @@
 #include <fstream>
 #include <map>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "pcl_smac/facade_support.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 

@@ -8,10 +8,10 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 
-#include "pcl_smac/core/dataset.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/read_file.h"
+#include "pcl_smac/core/io/dataset.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/io/read_file.h"
 #include "test_support.h"
 #ifndef PCL_SMAC_TOOLS_DIR
 #define PCL_SMAC_TOOLS_DIR PCL_SMAC_BINARY_DIR "/tools"

@@ -11,9 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "facade_scene.h"
-#include "pcl_smac/core/data_paths.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/io/data_paths.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "pcl_smac/facade_support.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 

@@ -12,6 +12,7 @@
 #include <pcl/common/io.h>
 
 #include "facade_scene.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 
 namespace {

@@ -11,7 +11,9 @@
 #include <pcl/common/io.h>
 
 #include "facade_scene.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 
 using facade_test::Scene;

@@ -6,10 +6,10 @@
 
 #include <unistd.h>
 
-#include "pcl_smac/core/dataset.h"
+#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/sim/scan_statistics.h"
 #include "pcl_smac/sim/simulator.h"
 

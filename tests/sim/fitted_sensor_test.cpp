@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/laser_fit.h"
-#include "pcl_smac/core/laser_runs.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/laser_fit.h"
+#include "pcl_smac/core/range/laser_runs.h"
 #include "pcl_smac/sim/domain_randomization.h"
 #include "pcl_smac/sim/simulator.h"
 

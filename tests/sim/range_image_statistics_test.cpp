@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/laser_runs.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/laser_runs.h"
 #include "pcl_smac/sim/scan_statistics.h"
 #include "test_support.h"
 

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/sim/shape_statistics.h"
 #include "test_support.h"
 

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/range_projection.h"
 #include "pcl_smac/sim/simulator.h"
 
 namespace pcl_smac::sim {

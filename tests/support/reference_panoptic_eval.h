@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/class_config.h"
 
 namespace pcl_smac_test {
 

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 #include "test_support.h"
 #include "tools/tool_runner.h"
 

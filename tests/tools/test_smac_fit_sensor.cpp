@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "test_support.h"
 #include "tools/tool_runner.h"
 

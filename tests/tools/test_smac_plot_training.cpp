@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pcl_smac/core/plot.h"
-#include "pcl_smac/core/read_file.h"
+#include "pcl_smac/core/eval/plot.h"
+#include "pcl_smac/core/io/read_file.h"
 #include "test_support.h"
 #include "tools/png_header.h"
 #include "tools/tool_runner.h"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 #include "test_support.h"
 #include "tools/png_header.h"
 #include "tools/tool_runner.h"

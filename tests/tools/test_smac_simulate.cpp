@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/dataset.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/dataset.h"
+#include "pcl_smac/core/io/formats.h"
 #include "test_support.h"
 #include "tools/tool_runner.h"
 

@@ -38,10 +38,11 @@
 #include <tbb/global_control.h>
 
 #include "bench_support.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
-#include "pcl_smac/core/panoptic_figure.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
-#include "pcl_smac/core/voting.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
+#include "pcl_smac/core/eval/panoptic_figure.h"
+#include "pcl_smac/core/pipeline/oracle_backend.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
+#include "pcl_smac/core/pipeline/voting.h"
 #include "pcl_smac/facade_support.h"
 #include "pcl_smac/sim/simulator.h"
 

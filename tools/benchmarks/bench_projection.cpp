@@ -9,9 +9,9 @@
 
 #include "bench_support.h"
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/knn.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/range/knn.h"
+#include "pcl_smac/core/range/range_projection.h"
 
 using namespace pcl_smac;
 

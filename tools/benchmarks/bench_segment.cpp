@@ -22,10 +22,10 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_support.h"
-#include "pcl_smac/core/data_paths.h"
+#include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/net/backend.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 

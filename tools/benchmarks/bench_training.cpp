@@ -26,11 +26,11 @@
 #include <torch/torch.h>
 
 #include "bench_support.h"
-#include "pcl_smac/core/data_paths.h"
+#include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/range_projection.h"
 #include "pcl_smac/net/losses.h"
 #include "pcl_smac/net/smac_net.h"
 #include "pcl_smac/net/training_data.h"

@@ -24,10 +24,10 @@
 
 #include "common/parse_options.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/data_paths.h"
+#include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 #ifdef PCL_SMAC_SOAK_HAVE_SIM
 #include "pcl_smac/sim/simulator.h"

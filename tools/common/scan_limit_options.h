@@ -4,7 +4,7 @@
 
 #include <boost/program_options/options_description.hpp>
 
-#include "pcl_smac/core/limits.h"
+#include "pcl_smac/core/io/limits.h"
 
 namespace pcl_smac::tools {
 

@@ -9,7 +9,7 @@
 #include <boost/program_options/errors.hpp>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 
 namespace pcl_smac::tools {
 

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/sim/random.h"
 
 namespace pcl_smac::tools {

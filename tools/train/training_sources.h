@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "pcl_smac/core/dataset.h"
-#include "pcl_smac/core/labels.h"
+#include "pcl_smac/core/io/dataset.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/net/trainer.h"
 #include "pcl_smac/sim/domain_randomization.h"
 #include "pcl_smac/sim/simulator.h"

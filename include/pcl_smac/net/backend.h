@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "pcl_smac/core/semantic_backend.h"
+#include "pcl_smac/core/pipeline/semantic_backend.h"
 #include "pcl_smac/net/model_io.h"
 
 namespace pcl_smac::net {

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/range/range_projection.h"
 #include "pcl_smac/net/smac_net.h"
 
 namespace pcl_smac::net {

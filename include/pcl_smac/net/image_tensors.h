@@ -9,7 +9,7 @@
 
 #include <torch/torch.h>
 
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/range/range_projection.h"
 
 namespace pcl_smac::net {
 

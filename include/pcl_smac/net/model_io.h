@@ -10,9 +10,9 @@
 #include <map>
 #include <string>
 
-#include "pcl_smac/core/panoptic_pipeline.h"
-#include "pcl_smac/core/range_projection.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
+#include "pcl_smac/core/range/range_projection.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "pcl_smac/net/net_config.h"
 #include "pcl_smac/net/sma_torch.h"
 #include "pcl_smac/net/smac_net.h"

@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "pcl_smac/net/losses.h"
 #include "pcl_smac/net/model_io.h"
 #include "pcl_smac/net/training_data.h"
-#include "pcl_smac/core/panoptic_evaluator.h"
-#include "pcl_smac/core/panoptic_pipeline.h"
+#include "pcl_smac/core/eval/panoptic_evaluator.h"
+#include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 
 namespace pcl_smac::net {
 

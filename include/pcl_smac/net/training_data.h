@@ -11,9 +11,9 @@
 
 #include <torch/torch.h>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/labels.h"
-#include "pcl_smac/core/range_projection.h"
+#include "pcl_smac/core/cloud.h"
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/range_projection.h"
 #include "pcl_smac/net/image_tensors.h"
 
 namespace pcl_smac::net {

@@ -1,6 +1,6 @@
 #pragma once
 /// \file training_plot.h
-/// The chart of a training log (log.csv rows), drawn with PLplot (core/plot.h): the loss
+/// The chart of a training log (log.csv rows), drawn with PLplot (core/eval/plot.h): the loss
 /// terms against the step on a log scale, the validation scores (PQ, PQ-things, PQ-stuff,
 /// mIoU) on [0, 1] against the step, and the learning rate on a log scale; a title naming
 /// the run, axes with units, a legend per panel.
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "pcl_smac/core/plot.h"
+#include "pcl_smac/core/eval/plot.h"
 
 namespace pcl_smac::net {
 

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/cloud.h"
 #include "pcl_smac/sim/simulator.h"
 
 namespace pcl_smac::sim {

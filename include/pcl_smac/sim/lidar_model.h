@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "pcl_smac/sim/simulated_scan.h"
 
 namespace pcl_smac::sim {

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/laser_runs.h"
-#include "pcl_smac/core/range_projection.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/cloud.h"
+#include "pcl_smac/core/range/laser_runs.h"
+#include "pcl_smac/core/range/range_projection.h"
+#include "pcl_smac/core/range/sensor.h"
 
 namespace pcl_smac {
 class ClassConfig;

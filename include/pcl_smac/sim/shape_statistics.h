@@ -11,9 +11,9 @@
 #include <optional>
 #include <vector>
 
-#include "pcl_smac/core/io.h"
-#include "pcl_smac/core/range_projection.h"
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/cloud.h"
+#include "pcl_smac/core/range/range_projection.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "pcl_smac/sim/scan_statistics.h"
 
 namespace pcl_smac {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "pcl_smac/core/io.h"
+#include "pcl_smac/core/cloud.h"
 
 namespace pcl_smac::sim {
 

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "pcl_smac/core/sensor.h"
+#include "pcl_smac/core/range/sensor.h"
 #include "pcl_smac/sim/lidar_model.h"
 #include "pcl_smac/sim/scene.h"
 #include "pcl_smac/sim/simulated_scan.h"

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <memory>
 
-#include <pcl_smac/core/labels.h>
-#include <pcl_smac/core/semantic_backend.h>
+#include <pcl_smac/core/class_config.h>
+#include <pcl_smac/core/pipeline/semantic_backend.h>
 #include <pcl_smac/smac_panoptic_segmentation.h>
 
 namespace {

@@ -1,8 +1,8 @@
 // A downstream program: reads the installed class table and projects a tiny cloud.
 #include <cstdio>
 
-#include <pcl_smac/core/labels.h>
-#include <pcl_smac/core/range_projection.h>
+#include <pcl_smac/core/class_config.h>
+#include <pcl_smac/core/range/range_projection.h>
 
 int main() {
   const pcl_smac::ClassConfig config = pcl_smac::ClassConfig::loadDefault();

@@ -1,0 +1,42 @@
+#pragma once
+/// \file laser_fit.h
+/// Fitting a spinning LiDAR's lasers from real scans stored in laser order, and the
+/// quantile tables used to match a simulated remission distribution to a real one.
+
+#include <string>
+#include <vector>
+
+#include "pcl_smac/core/cloud.h"
+#include "pcl_smac/core/range/sensor.h"
+
+namespace pcl_smac {
+
+/// Lasers fitted by fitLasers, with how well the model explains each one.
+struct LaserFit {
+  std::vector<LaserGeometry> lasers;    ///< Top to bottom (drop_rate left at 0).
+  std::vector<double> spread_deg;       ///< Standard deviation of each laser's raw elevation.
+  std::vector<double> residual_deg;     ///< Standard deviation of its residual after the fit.
+  std::vector<double> points_per_scan;  ///< Mean returns of each laser per scan.
+  /// Mean returns per scan of each laser in each azimuth sector (sectorOf).
+  std::vector<std::vector<double>> sector_points;
+  int scans_used = 0;
+  std::vector<std::string> skipped;     ///< One line per scan left out, with the reason.
+};
+
+/// Fits `lasers` lasers from `scans` (each split with splitLaserRuns; a scan that does not
+/// split into exactly `lasers` runs is skipped and listed). Per laser, a least-squares fit
+/// of elevation = a + b sin(yaw) + c cos(yaw) + d / range over all scans, refitted once
+/// without the points beyond 3 robust standard deviations; firings per revolution from the
+/// median azimuth step. `names` (optional, one per scan) label the skipped scans.
+/// Throws pcl_smac::Error when no scan splits into `lasers` runs.
+LaserFit fitLasers(const std::vector<Cloud>& scans, int lasers, const std::vector<std::string>& names = {},
+                   int sectors = 32);
+
+/// Azimuth sector (0 .. sectors - 1, counted from azimuth -pi) of a point.
+int sectorOf(const pcl::PointXYZI& p, int sectors);
+
+/// `count` evenly spaced quantiles (levels 0, 1/(count-1), ..., 1) of `values`, which it
+/// sorts. Empty when `values` is.
+std::vector<double> quantiles(std::vector<double> values, int count);
+
+}  // namespace pcl_smac

@@ -1,0 +1,96 @@
+#pragma once
+/// \file range_projection.h
+/// Spherical range-view projection as RangeNet++ / SalsaNext / CENet do it (see
+/// docs/projection.md): the closest point wins a pixel; every pixel keeps the index of
+/// its winning point and every point its pixel, so labels go back to all points.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "pcl_smac/core/cloud.h"
+#include "pcl_smac/core/range/sensor.h"
+
+namespace pcl_smac {
+
+/// Normalisation of the five input channels (range, x, y, z, remission): the means and
+/// standard deviations RangeNet++ and SalsaNext use for SemanticKITTI.
+struct ChannelNormalization {
+  std::array<float, 5> mean{12.12f, 10.88f, 0.23f, -1.04f, 0.21f};
+  std::array<float, 5> std{12.32f, 11.47f, 6.91f, 0.86f, 0.16f};
+};
+
+/// The projected scan. Images are row-major H x W; `input` is pixel-major (H x W x 6,
+/// "channels last"): the 5 normalised channels multiplied by occupancy, then occupancy.
+struct RangeImage {
+  static constexpr int kInputChannels = 6;
+  int height = 0;
+  int width = 0;
+  std::vector<float> input;             ///< H*W*6, see above.
+  std::vector<float> range;             ///< H*W raw range of the winner, -1 when empty.
+  std::vector<float> xyz;               ///< H*W*3 raw coordinates of the winner, 0 when empty.
+  std::vector<float> remission;         ///< H*W raw remission of the winner, -1 when empty.
+  std::vector<std::int32_t> pixel_point;  ///< H*W index of the winning point, -1 when empty.
+  std::vector<std::int32_t> point_pixel;  ///< N pixel (row*W+col) of each point, -1 if skipped.
+  std::vector<std::int32_t> lost_points;  ///< Valid points that lost their pixel to a closer one.
+  std::size_t skipped_points = 0;       ///< NaN / Inf / origin points (no pixel, label 0).
+  std::size_t out_of_fov_points = 0;    ///< Points clamped into the border rows.
+
+  std::size_t pixelCount() const { return static_cast<std::size_t>(height) * width; }
+  bool occupied(int row, int col) const { return pixel_point[index(row, col)] >= 0; }
+  std::size_t index(int row, int col) const {
+    return static_cast<std::size_t>(row) * width + col;
+  }
+};
+
+/// A column window [col0, col0 + width) of a range image, used for training crops.
+/// It refers to the image (no copy); `copyInput` extracts just the window.
+class RangeImageCrop {
+ public:
+  /// Throws pcl_smac::Error when the window does not fit in the image.
+  RangeImageCrop(const RangeImage& image, int col0, int width);
+  int col0() const { return col0_; }
+  int width() const { return width_; }
+  int height() const { return image_->height; }
+  const RangeImage& image() const { return *image_; }
+  /// Index into the full image of crop pixel (row, col).
+  std::size_t fullIndex(int row, int col) const { return image_->index(row, col0_ + col); }
+  /// Copies the window of `input` (H x width x 6, channels last) to `dst`.
+  void copyInput(float* dst) const;
+  /// Copies a per-pixel H x W image of the full image restricted to the window.
+  template <typename T>
+  void copyPlane(const std::vector<T>& full, std::size_t channels, T* dst) const {
+    for (int r = 0; r < image_->height; ++r)
+      for (int c = 0; c < width_; ++c)
+        for (std::size_t k = 0; k < channels; ++k)
+          dst[(static_cast<std::size_t>(r) * width_ + c) * channels + k] =
+              full[fullIndex(r, c) * channels + k];
+  }
+
+ private:
+  const RangeImage* image_;
+  int col0_;
+  int width_;
+};
+
+/// Projects scans onto a sensor's range image.
+class RangeProjection {
+ public:
+  explicit RangeProjection(SensorParams sensor,
+                           ChannelNormalization normalization = ChannelNormalization());
+  const SensorParams& sensor() const { return sensor_; }
+  const ChannelNormalization& normalization() const { return norm_; }
+
+  /// Projects a cloud. NaN / Inf points and points at the origin are skipped (pixel -1);
+  /// out-of-FOV points are clamped into the border rows and counted. Remission is
+  /// multiplied by the sensor's intensity_scale.
+  RangeImage project(const Cloud& cloud) const;
+  /// The pixel (row, col) a point falls into, or false when the point is skipped.
+  bool pixelOf(float x, float y, float z, int& row, int& col, bool* out_of_fov = nullptr) const;
+
+ private:
+  SensorParams sensor_;
+  ChannelNormalization norm_;
+};
+
+}  // namespace pcl_smac

@@ -1,0 +1,148 @@
+#include "pcl_smac/core/range/laser_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "pcl_smac/core/error.h"
+#include "pcl_smac/core/range/laser_runs.h"
+
+namespace pcl_smac {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+struct Sample {
+  float yaw, elevation_deg, range;
+};
+
+Eigen::Vector4d features(const Sample& s) {
+  return {1.0, std::sin(s.yaw), std::cos(s.yaw), 1.0 / s.range};
+}
+
+// Least squares over the samples with |residual| <= limit (all when limit is infinite).
+Eigen::Vector4d solve(const std::vector<Sample>& samples, const Eigen::Vector4d* previous, double limit) {
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+  for (const Sample& s : samples) {
+    const Eigen::Vector4d f = features(s);
+    if (previous && std::abs(f.dot(*previous) - s.elevation_deg) > limit) continue;
+    ata += f * f.transpose();
+    atb += f * s.elevation_deg;
+  }
+  ata.diagonal().array() += 1e-9;  // a laser that sees one range only still has a solution
+  return ata.ldlt().solve(atb);
+}
+
+double stddev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  double mean = 0.0, sq = 0.0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  for (double x : v) sq += (x - mean) * (x - mean);
+  return std::sqrt(sq / static_cast<double>(v.size() - 1));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+std::vector<double> quantiles(std::vector<double> values, int count) {
+  std::vector<double> out;
+  if (values.empty() || count < 1) return out;
+  std::sort(values.begin(), values.end());
+  const double last = static_cast<double>(values.size() - 1);
+  for (int i = 0; i < count; ++i) {
+    const double pos = count == 1 ? 0.0 : last * i / (count - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    out.push_back(values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]));
+  }
+  return out;
+}
+
+int sectorOf(const pcl::PointXYZI& p, int sectors) {
+  const double u = (std::atan2(p.y, p.x) + M_PI) / (2.0 * M_PI);
+  return std::clamp(static_cast<int>(u * sectors), 0, sectors - 1);
+}
+
+LaserFit fitLasers(const std::vector<Cloud>& scans, int lasers, const std::vector<std::string>& names, int sectors) {
+  if (lasers <= 0 || sectors <= 0) throw Error("fitLasers needs positive laser and sector counts");
+  std::vector<std::vector<Sample>> samples(static_cast<std::size_t>(lasers));
+  std::vector<std::vector<double>> steps(static_cast<std::size_t>(lasers));
+  LaserFit fit;
+  fit.sector_points.assign(static_cast<std::size_t>(lasers), std::vector<double>(static_cast<std::size_t>(sectors), 0.0));
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const Cloud& cloud = scans[k];
+    const std::vector<LaserRun> runs = splitLaserRuns(cloud);
+    if (static_cast<int>(runs.size()) != lasers) {
+      fit.skipped.push_back((k < names.size() ? names[k] : "scan " + std::to_string(k)) + ": " +
+                            std::to_string(runs.size()) + " laser runs, not " + std::to_string(lasers));
+      continue;
+    }
+    ++fit.scans_used;
+    for (int l = 0; l < lasers; ++l) {
+      float previous_yaw = 0.0f;
+      for (std::size_t i = runs[l].begin; i < runs[l].end; ++i) {
+        const auto& p = cloud[i];
+        const float range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+        if (!std::isfinite(range) || range < 0.5f) continue;
+        const float yaw = std::atan2(p.y, p.x);
+        samples[l].push_back({yaw, static_cast<float>(std::asin(p.z / range) * kDeg), range});
+        fit.sector_points[l][sectorOf(p, sectors)] += 1.0;
+        const float step = yaw - previous_yaw;
+        if (i > runs[l].begin && step > 0.0f && step < 0.02f) steps[l].push_back(step);
+        previous_yaw = yaw;
+      }
+    }
+  }
+  if (fit.scans_used == 0)
+    throw Error("no scan splits into " + std::to_string(lasers) + " laser runs (are the points in laser order?)");
+  for (int l = 0; l < lasers; ++l) {
+    const std::vector<Sample>& s = samples[l];
+    const Eigen::Vector4d first = solve(s, nullptr, 0.0);
+    std::vector<double> residual;
+    residual.reserve(s.size());
+    for (const Sample& x : s) residual.push_back(features(x).dot(first) - x.elevation_deg);
+    std::vector<double> abs_residual(residual.size());
+    std::transform(residual.begin(), residual.end(), abs_residual.begin(), [](double r) { return std::abs(r); });
+    const double sigma = 1.4826 * median(abs_residual);
+    const Eigen::Vector4d c = solve(s, &first, std::max(3.0 * sigma, 1e-3));
+    std::vector<double> raw, final_residual;
+    for (const Sample& x : s) {
+      raw.push_back(x.elevation_deg);
+      final_residual.push_back(features(x).dot(c) - x.elevation_deg);
+    }
+    LaserGeometry g;
+    g.elevation_deg = c[0];
+    g.sin_deg = c[1];
+    g.cos_deg = c[2];
+    g.origin_z = c[3] / kDeg;  // d / r degrees = (180 / pi) z / r
+    // The firing step: the median of the steps near the most common one (a missing return
+    // doubles a step, and lasers that see much sky miss many).
+    double step = 0.0;
+    if (!steps[l].empty()) {
+      std::vector<double> sorted = steps[l];
+      std::sort(sorted.begin(), sorted.end());
+      const double q25 = sorted[sorted.size() / 4];
+      std::vector<double> single;
+      for (double x : sorted)
+        if (x > 0.5 * q25 && x < 1.5 * q25) single.push_back(x);
+      step = median(single);
+    }
+    g.firings = step > 0.0 ? static_cast<int>(std::lround(2.0 * M_PI / step)) : 0;
+    fit.lasers.push_back(g);
+    fit.spread_deg.push_back(stddev(raw));
+    fit.residual_deg.push_back(stddev(final_residual));
+    fit.points_per_scan.push_back(static_cast<double>(s.size()) / fit.scans_used);
+    for (double& n : fit.sector_points[l]) n /= fit.scans_used;
+  }
+  return fit;
+}
+
+}  // namespace pcl_smac

@@ -1,0 +1,110 @@
+#include "pcl_smac/core/range/range_projection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+
+#include "pcl_smac/core/error.h"
+
+namespace pcl_smac {
+
+RangeImageCrop::RangeImageCrop(const RangeImage& image, int col0, int width)
+    : image_(&image), col0_(col0), width_(width) {
+  if (col0 < 0 || width <= 0 || col0 + width > image.width)
+    throw Error("crop [" + std::to_string(col0) + ", " + std::to_string(col0 + width) +
+                ") does not fit an image of width " + std::to_string(image.width));
+}
+
+void RangeImageCrop::copyInput(float* dst) const {
+  constexpr int C = RangeImage::kInputChannels;
+  for (int r = 0; r < image_->height; ++r)
+    std::memcpy(dst + static_cast<std::size_t>(r) * width_ * C, image_->input.data() + fullIndex(r, 0) * C,
+                sizeof(float) * width_ * C);
+}
+
+RangeProjection::RangeProjection(SensorParams sensor, ChannelNormalization normalization)
+    : sensor_(std::move(sensor)), norm_(normalization) {
+  sensor_.validate();
+}
+
+bool RangeProjection::pixelOf(float x, float y, float z, int& row, int& col, bool* out_of_fov) const {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return false;
+  // float32 arithmetic throughout, as the reference (numpy on float32 scans) does.
+  const float depth = std::sqrt(x * x + y * y + z * z);
+  if (!(depth > 0.0f) || !std::isfinite(depth)) return false;
+  const float fov_up = static_cast<float>(sensor_.fov_up_deg / 180.0 * M_PI);
+  const float fov_down = static_cast<float>(sensor_.fov_down_deg / 180.0 * M_PI);
+  const float fov = std::fabs(fov_down) + std::fabs(fov_up);
+  const float yaw = -std::atan2(y, x);
+  const float pitch = std::asin(std::clamp(z / depth, -1.0f, 1.0f));
+  const float px = 0.5f * (yaw / static_cast<float>(M_PI) + 1.0f) * static_cast<float>(sensor_.width);
+  const float py = (1.0f - (pitch + std::fabs(fov_down)) / fov) * static_cast<float>(sensor_.height);
+  const int c = static_cast<int>(std::floor(px));
+  const int r = static_cast<int>(std::floor(py));
+  if (out_of_fov) *out_of_fov = r < 0 || r > sensor_.height - 1;
+  col = std::clamp(c, 0, sensor_.width - 1);
+  row = std::clamp(r, 0, sensor_.height - 1);
+  return true;
+}
+
+RangeImage RangeProjection::project(const Cloud& cloud) const {
+  RangeImage img;
+  img.height = sensor_.height;
+  img.width = sensor_.width;
+  const std::size_t P = img.pixelCount();
+  const std::size_t N = cloud.size();
+  if (N > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw Error("RangeProjection: " + std::to_string(N) + " points exceed the int32 point index");
+  img.range.assign(P, -1.0f);
+  img.xyz.assign(P * 3, 0.0f);
+  img.remission.assign(P, -1.0f);
+  img.pixel_point.assign(P, -1);
+  img.point_pixel.assign(N, -1);
+  img.input.assign(P * RangeImage::kInputChannels, 0.0f);
+
+  std::vector<float> depth(N, 0.0f);
+  std::vector<std::int32_t> valid;
+  valid.reserve(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    const auto& p = cloud[i];
+    int row = 0, col = 0;
+    bool oof = false;
+    if (!pixelOf(p.x, p.y, p.z, row, col, &oof)) {
+      ++img.skipped_points;
+      continue;
+    }
+    if (oof) ++img.out_of_fov_points;
+    img.point_pixel[i] = static_cast<std::int32_t>(img.index(row, col));
+    depth[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+    valid.push_back(static_cast<std::int32_t>(i));
+  }
+  // The closest point wins its pixel (ties: the lower index), the result of writing
+  // points in descending range as the reference does, found in one pass without sorting.
+  for (std::int32_t i : valid) {
+    std::int32_t& winner = img.pixel_point[img.point_pixel[i]];
+    if (winner < 0 || depth[i] < depth[winner]) winner = i;
+  }
+
+  const float scale = static_cast<float>(sensor_.intensity_scale);
+  for (std::size_t px = 0; px < P; ++px) {
+    const std::int32_t i = img.pixel_point[px];
+    if (i < 0) continue;
+    const auto& p = cloud[i];
+    const float raw[5] = {depth[i], p.x, p.y, p.z, p.intensity * scale};
+    img.range[px] = raw[0];
+    img.xyz[px * 3] = p.x;
+    img.xyz[px * 3 + 1] = p.y;
+    img.xyz[px * 3 + 2] = p.z;
+    img.remission[px] = raw[4];
+    float* in = &img.input[px * RangeImage::kInputChannels];
+    for (int c = 0; c < 5; ++c) in[c] = (raw[c] - norm_.mean[c]) / norm_.std[c];
+    in[5] = 1.0f;
+  }
+  for (std::int32_t i : valid)
+    if (img.pixel_point[img.point_pixel[i]] != i) img.lost_points.push_back(i);
+  return img;
+}
+
+}  // namespace pcl_smac

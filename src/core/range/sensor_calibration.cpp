@@ -1,0 +1,146 @@
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "pcl_smac/core/io/atomic_file.h"
+#include "pcl_smac/core/error.h"
+#include "core/range/sensor_calibration_yaml.h"
+
+namespace pcl_smac {
+namespace {
+
+constexpr const char* kLaserColumns = "[elevation_deg, origin_z, sin_deg, cos_deg, firings, drop_rate]";
+
+std::vector<double> numbers(const YAML::Node& node, const std::string& what) {
+  if (!node.IsSequence()) throw Error(what + " must be a list of numbers");
+  std::vector<double> out;
+  for (const auto& v : node) {
+    if (!v.IsScalar()) throw Error(what + " must be a list of numbers");
+    out.push_back(v.as<double>());
+  }
+  return out;
+}
+
+}  // namespace
+
+double RemissionTransfer::apply(double remission) const {
+  if (from.size() < 2) return remission;
+  if (remission <= from.front()) return to.front();
+  if (remission >= from.back()) return to.back();
+  std::size_t hi = 1;
+  while (from[hi] < remission) ++hi;
+  const double span = from[hi] - from[hi - 1];
+  const double t = span > 0.0 ? (remission - from[hi - 1]) / span : 1.0;
+  return to[hi - 1] + t * (to[hi] - to[hi - 1]);
+}
+
+void readSensorCalibration(const detail::YamlMap& root, SensorParams& s) {
+  if (const YAML::Node lasers = root["lasers"]) {
+    if (!lasers.IsSequence()) throw Error("'lasers' must be a list of " + std::string(kLaserColumns));
+    s.lasers.clear();
+    for (std::size_t i = 0; i < lasers.size(); ++i) {
+      const std::vector<double> v = numbers(lasers[i], "laser " + std::to_string(i));
+      if (v.size() != 6) throw Error("laser " + std::to_string(i) + " needs 6 numbers " + kLaserColumns);
+      if (v[4] != std::floor(v[4])) throw Error("laser " + std::to_string(i) + ": firings must be a whole number");
+      s.lasers.push_back({v[0], v[1], v[2], v[3], static_cast<int>(std::clamp(v[4], -1.0, 1e7)), v[5], {}});
+    }
+  }
+  if (const YAML::Node sectors = root["laser_sector_drop"]) {
+    if (!sectors.IsSequence() || sectors.size() != s.lasers.size())
+      throw Error("'laser_sector_drop' needs one list per laser (" + std::to_string(s.lasers.size()) + ")");
+    for (std::size_t i = 0; i < sectors.size(); ++i)
+      s.lasers[i].sector_drop = numbers(sectors[i], "laser_sector_drop " + std::to_string(i));
+  }
+  if (const YAML::Node transfer = root["remission_transfer"]) {
+    if (!transfer.IsMap()) throw Error("'remission_transfer' must map raw class ids to {from: [...], to: [...]}");
+    s.remission_transfer.clear();
+    const detail::YamlMap classes(transfer, "remission_transfer", root.source());  // no duplicate or complex keys
+    for (const auto& entry : classes.entries()) {
+      const int id = detail::yamlAs<int>(entry.key, classes.path(entry.name), root.source());
+      const std::string what = "remission_transfer " + std::to_string(id);
+      if (!entry.value.IsMap()) throw Error(what + " needs 'from' and 'to'");
+      const detail::YamlMap table(entry.value, classes.path(entry.name), root.source());
+      if (!table["from"] || !table["to"]) throw Error(what + " needs 'from' and 'to'");
+      s.remission_transfer[id] = {numbers(table["from"], what + " from"), numbers(table["to"], what + " to")};
+    }
+  }
+}
+
+void validateSensorCalibration(const SensorParams& s) {
+  if (!s.lasers.empty() && static_cast<int>(s.lasers.size()) < s.height)
+    throw Error("sensor has " + std::to_string(s.lasers.size()) + " fitted lasers, fewer than its " +
+                std::to_string(s.height) + " image rows");
+  for (std::size_t i = 0; i < s.lasers.size(); ++i) {
+    const LaserGeometry& l = s.lasers[i];
+    const std::string name = "laser " + std::to_string(i);
+    if (!std::isfinite(l.elevation_deg) || std::abs(l.elevation_deg) > 90.0)
+      throw Error(name + ": elevation_deg must be within [-90, 90]");
+    if (!std::isfinite(l.origin_z) || std::abs(l.origin_z) > 1.0) throw Error(name + ": origin_z must be within 1 m");
+    if (!std::isfinite(l.sin_deg) || !std::isfinite(l.cos_deg) || std::abs(l.sin_deg) > 10.0 ||
+        std::abs(l.cos_deg) > 10.0)
+      throw Error(name + ": tilt terms must be within 10 deg");
+    if (l.firings < 0 || l.firings > 65536) throw Error(name + ": firings must be within [0, 65536]");
+    if (!(l.drop_rate >= 0.0 && l.drop_rate < 1.0)) throw Error(name + ": drop_rate must be within [0, 1)");
+    if (l.sector_drop.size() > 4096) throw Error(name + ": more than 4096 drop sectors");
+    for (double d : l.sector_drop)
+      if (!(d >= 0.0 && d <= 1.0)) throw Error(name + ": sector drops must be within [0, 1]");
+  }
+  for (const auto& [id, t] : s.remission_transfer) {
+    const std::string name = "remission_transfer " + std::to_string(id);
+    if (t.from.size() < 2 || t.from.size() != t.to.size())
+      throw Error(name + ": 'from' and 'to' need the same length, at least 2");
+    for (std::size_t i = 0; i < t.from.size(); ++i) {
+      if (!std::isfinite(t.from[i]) || !std::isfinite(t.to[i]) || t.to[i] < 0.0 || t.to[i] > 1.0)
+        throw Error(name + ": values must be finite and 'to' within [0, 1]");
+      if (i > 0 && (t.from[i] < t.from[i - 1] || t.to[i] < t.to[i - 1])) throw Error(name + ": values must ascend");
+    }
+  }
+}
+
+void writeSensorFile(const std::string& path, const SensorParams& s, const std::vector<std::string>& header) {
+  s.validate();
+  std::ostringstream o;
+  o << std::setprecision(9);
+  for (const auto& line : header) o << "# " << line << "\n";
+  o << "name: " << s.name << "\nheight: " << s.height << "\nwidth: " << s.width << "\nfov_up_deg: " << s.fov_up_deg
+    << "\nfov_down_deg: " << s.fov_down_deg << "\nmin_range: " << s.min_range << "\nmax_range: " << s.max_range
+    << "\nmount_height: " << s.mount_height << "\nmount_pitch_deg: " << s.mount_pitch_deg
+    << "\nmount_roll_deg: " << s.mount_roll_deg << "\nrange_noise_std: " << s.range_noise_std
+    << "\ndropout_rate: " << s.dropout_rate << "\nintensity_scale: " << s.intensity_scale << "\n";
+  if (!s.beam_elevations_deg.empty()) {
+    o << "beam_elevations_deg: [";
+    for (std::size_t i = 0; i < s.beam_elevations_deg.size(); ++i) o << (i ? ", " : "") << s.beam_elevations_deg[i];
+    o << "]\n";
+  }
+  if (!s.lasers.empty()) {
+    o << "# one laser per line, top to bottom: " << kLaserColumns << "\nlasers:\n";
+    for (const LaserGeometry& l : s.lasers)
+      o << "  - [" << l.elevation_deg << ", " << l.origin_z << ", " << l.sin_deg << ", " << l.cos_deg << ", "
+        << l.firings << ", " << l.drop_rate << "]\n";
+  }
+  if (!s.lasers.empty() && !s.lasers.front().sector_drop.empty()) {
+    o << "# per laser, the share of returns lost in each azimuth sector (from azimuth -pi)\nlaser_sector_drop:\n";
+    for (const LaserGeometry& l : s.lasers) {
+      o << "  - [";
+      for (std::size_t i = 0; i < l.sector_drop.size(); ++i) o << (i ? ", " : "") << l.sector_drop[i];
+      o << "]\n";
+    }
+  }
+  if (!s.remission_transfer.empty()) {
+    o << "# raw class id: simulated remission quantiles 'from' -> real remission quantiles 'to'\n"
+      << "remission_transfer:\n";
+    for (const auto& [id, t] : s.remission_transfer) {
+      o << "  " << id << ":\n";
+      for (const auto* part : {&t.from, &t.to}) {
+        o << "    " << (part == &t.from ? "from" : "to") << ": [";
+        for (std::size_t i = 0; i < part->size(); ++i) o << (i ? ", " : "") << (*part)[i];
+        o << "]\n";
+      }
+    }
+  }
+  const std::string text = o.str();
+  writeFileAtomic(path, text.data(), text.size());
+}
+
+}  // namespace pcl_smac
