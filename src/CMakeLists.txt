@@ -32,7 +32,7 @@ endfunction()
 
 pcl_smac_library(pcl_smac_core core
   SOURCES
-    core/class_config.cpp
+    core/class_config.cpp core/stage_observer.cpp
     core/range/sensor.cpp core/range/sensor_calibration.cpp core/range/range_projection.cpp
     core/range/knn.cpp core/range/laser_runs.cpp core/range/laser_fit.cpp
     core/bev/bev_grid.cpp core/bev/sma.cpp core/bev/radius_bfs.cpp

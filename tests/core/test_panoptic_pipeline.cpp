@@ -1,13 +1,17 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/eval/panoptic_evaluator.h"
 #include "pcl_smac/core/pipeline/oracle_backend.h"
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
+#include "pcl_smac/core/stage_observer.h"
 #include "test_support.h"
 
 using namespace pcl_smac;
@@ -130,6 +134,61 @@ TEST(PanopticPipeline, StagesAlone) {
   PixelPrediction bad = pred;
   bad.semantic.pop_back();
   EXPECT_THROW(selectForeground(image, bad, cfg), Error);
+}
+
+// The stage observer sees every stage of segment() in order, the SMAC back-end's inner
+// stages only with SMAC (once per class group with per-class clustering), and the labels
+// are those of a run without an observer.
+TEST(PanopticPipeline, StageObserverSeesEveryStageInOrder) {
+  const ClassConfig cfg = ClassConfig::loadDefault();
+  const Scene s = smallScene();
+  const auto run = [&](const std::string& backend, bool per_class, std::vector<std::string>& seen) {
+    PanopticParams p;
+    p.instance.backend = backend;
+    p.instance.per_class = per_class;
+    PanopticPipeline pipeline(oracleFor(s, cfg), cfg, p);
+    const std::vector<std::uint32_t> plain = pipeline.segment(s.cloud).labels;
+    pipeline.setStageObserver([&](const char* stage) { seen.emplace_back(stage); });
+    EXPECT_EQ(pipeline.segment(s.cloud).labels, plain) << backend;
+    pipeline.setStageObserver({});
+    const std::size_t before = seen.size();
+    pipeline.segment(s.cloud);
+    EXPECT_EQ(seen.size(), before) << "an observer that was cleared was still called";
+  };
+  std::vector<std::string> smac, bfs, per_class;
+  run("smac", false, smac);
+  EXPECT_EQ(smac, (std::vector<std::string>{"projection", "network", "foreground", "bev_grid", "sma_mlp", "sma",
+                                             "bfs", "instances", "back_projection", "voting"}));
+  run("bfs", false, bfs);
+  EXPECT_EQ(bfs, (std::vector<std::string>{"projection", "network", "foreground", "instances", "back_projection",
+                                            "voting"}));
+  run("smac", true, per_class);
+  std::set<int> thing_classes;
+  for (const auto l : s.labels)
+    if (instanceOf(l) > 0) thing_classes.insert(cfg.toTrain(semanticOf(l)));
+  EXPECT_EQ(static_cast<std::size_t>(std::count(per_class.begin(), per_class.end(), "bev_grid")),
+            thing_classes.size());
+  EXPECT_EQ(per_class.back(), "voting");
+}
+
+// Observers nest and come back: the inner scope's observer is called, then the outer's again.
+TEST(PanopticPipeline, ScopedStageObserversNest) {
+  std::vector<std::string> outer_seen, inner_seen;
+  const StageObserver outer = [&](const char* stage) { outer_seen.emplace_back(stage); };
+  const StageObserver inner = [&](const char* stage) { inner_seen.emplace_back(stage); };
+  stageDone("before");
+  {
+    const ScopedStageObserver a(&outer);
+    stageDone("a");
+    {
+      const ScopedStageObserver b(&inner);
+      stageDone("b");
+    }
+    stageDone("c");
+  }
+  stageDone("after");
+  EXPECT_EQ(outer_seen, (std::vector<std::string>{"a", "c"}));
+  EXPECT_EQ(inner_seen, (std::vector<std::string>{"b"}));
 }
 
 TEST(PanopticPipeline, OracleChecksSizes) {

@@ -1,11 +1,11 @@
 // SmacNet and the whole SMAC-Seg pipeline on one HDL-64E scan (by default the bundled
 // data/samples/sim_hdl64.bin, 118,773 points) at 64 x 2048, for the shipped "cpu" preset and
 // the "paper" preset:
-//   pipeline/<preset>  one iteration = one scan through every stage, timed one by one:
-//                      projection | network (NetBackend::predict) | post-network: foreground
-//                      selection, BEV grid, SMA's MLP, SMA, BFS, back-projection (pixels ->
-//                      every point), voting. The staged run is checked to give the same
-//                      labels as PanopticPipeline::segment.
+//   pipeline/<preset>  one iteration = one PanopticPipeline::segment() of the scan, timed
+//                      stage by stage through the pipeline's stage observer: projection |
+//                      network (NetBackend::predict) | post-network: foreground selection,
+//                      BEV grid, SMA's MLP, SMA, BFS, instance ids, back-projection (pixels
+//                      -> every point), voting.
 //   blocks/<preset>    one iteration = one forward pass observed block by block (time and
 //                      whether every block's input and output are channels_last).
 //   clsa/ops_vs_fused/<preset>  one CLSA convolution without gradients: LibTorch ops vs
@@ -30,16 +30,11 @@
 #include <torch/torch.h>
 
 #include "bench_support.h"
-#include "pcl_smac/core/bev/bev_grid.h"
 #include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/cluster/instance_backends.h"
 #include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
-#include "pcl_smac/core/bev/radius_bfs.h"
-#include "pcl_smac/core/bev/sma.h"
-#include "pcl_smac/core/pipeline/voting.h"
 #include "pcl_smac/net/backend.h"
 #include "pcl_smac/net/image_tensors.h"
 
@@ -123,82 +118,56 @@ struct PipelineRow {
   int64_t params = 0;
   std::map<std::string, std::vector<double>> stage;  // stage -> per-run wall ms
   std::map<std::string, std::vector<double>> cpu;    // stage -> per-run process CPU ms
-  std::size_t points = 0, foreground = 0, cells = 0, instances = 0;
-  bool matches_pipeline = false;
+  std::size_t points = 0, foreground = 0, instances = 0;
 };
 std::map<std::string, PipelineRow> g_pipeline;
-const std::vector<std::string> kStages{"projection", "network",         "foreground", "bev_grid", "sma_mlp",
-                                       "sma",        "bfs",             "back_projection", "voting"};
+// The pipeline's stages (core/stage_observer.h), as the tables show them.
+const std::vector<std::string> kStages{"projection", "network", "foreground", "bev_grid", "sma_mlp", "sma",
+                                       "bfs",        "instances", "back_projection", "voting"};
 
+// Times PanopticPipeline::segment() itself, stage by stage, through its stage observer.
 void BM_Pipeline(benchmark::State& state, const std::string& preset) {
   const Model model = makeModel(preset);
   NetBackend& backend = *model.backend;
   const Cloud& cloud = scan();
-  const PanopticParams params = pipelineParams(backend.info());
-  const PanopticPipeline pipeline(model.backend, classes(), params, backend.sensor());
-  const InstanceParams radii = resolveInstanceParams(params, classes());  // per-class BFS radii, SMA kernels
-  const RangeProjection projection(backend.sensor(), backend.info().normalization);
+  PanopticPipeline pipeline(model.backend, classes(), pipelineParams(backend.info()), backend.sensor());
   PipelineRow& row = g_pipeline[preset];
   row.weights = model.weights;
   row.describe = backend.info().config.describe();
   row.params = parameterCount(*backend.network());
   row.points = cloud.size();
-  const std::vector<std::uint32_t> reference = pipeline.segment(cloud).labels;  // also the warm-up
-  bool first = true;
+  const PanopticResult warm_up = pipeline.segment(cloud);
+  row.foreground = warm_up.foreground_pixels;
+  row.instances = warm_up.instance_count;
+  std::map<std::string, double> wall, cpu;  // this run's time per stage (summed over repeats)
+  Stamp last = stamp();
+  pipeline.setStageObserver([&](const char* name) {
+    const Stamp now = stamp();
+    wall[name] += ms(last.wall, now.wall);
+    cpu[name] += now.cpu_ms - last.cpu_ms;
+    last = now;
+  });
   for (auto _ : state) {
+    wall.clear();
+    cpu.clear();
     const Stamp t0 = stamp();
-    const RangeImage image = projection.project(cloud);
+    last = t0;
+    const PanopticResult result = pipeline.segment(cloud);
     const Stamp t1 = stamp();
-    const PixelPrediction pred = backend.predict(image);
-    const Stamp t2 = stamp();
-    const Foreground fg = selectForeground(image, pred, classes());
-    const Stamp t3 = stamp();
-    const BevGrid grid(fg.points.shifted_xy, params.instance.cell_size, fg.points.features, fg.points.feature_dim);
-    const Stamp t4 = stamp();
-    const std::vector<float> logits = backend.smaAttentionLogits(grid.meanFeatureMatrix(), grid.cellCount());
-    const Stamp t5 = stamp();
-    const int k = params.instance.sma_kernel;
-    const std::vector<float> attended =
-        radii.sma_kernel_by_class.empty()
-            ? sparseMultiDirectionalAttention(grid, logits, pcl_smac::SmaParams{k})
-            : sparseMultiDirectionalAttention(grid, logits,
-                                              cellSmaKernels(grid, fg.points.semantic, k, radii.sma_kernel_by_class));
-    const Stamp t6 = stamp();
-    const float r = params.instance.bfs_radius;
-    const std::vector<std::uint32_t> cell_ids =
-        radii.bfs_radius_by_class.empty()
-            ? radiusBfsComponents(attended, r)
-            : radiusBfsComponents(attended, cellBfsRadii(grid, fg.points.semantic, r, radii.bfs_radius_by_class));
-    std::vector<int> point_ids(grid.itemCount(), -1);
-    for (std::size_t i = 0; i < point_ids.size(); ++i)
-      if (grid.pointCell(i) >= 0) point_ids[i] = static_cast<int>(cell_ids[grid.pointCell(i)]);
-    const std::vector<std::uint32_t> ids = renumberByFirstIndex(point_ids);
-    const Stamp t7 = stamp();
-    PointLabels points = labelPoints(image, cloud, pred.semantic, instancesToPixels(image, fg, ids), params.use_knn,
-                                     params.knn, params.knn_lost_points_only);
-    const Stamp t8 = stamp();
-    const std::size_t instances = removeSmallInstances(points.instance, params.min_points_per_instance);
-    majorityVote(points.semantic, points.instance, params.vote_min_share);
-    const std::vector<std::uint32_t> labels = encodeLabels(points, classes());
-    const Stamp t9 = stamp();
-    const Stamp* marks[] = {&t0, &t1, &t2, &t3, &t4, &t5, &t6, &t7, &t8, &t9};
-    for (std::size_t s = 0; s < kStages.size(); ++s) {
-      row.stage[kStages[s]].push_back(ms(marks[s]->wall, marks[s + 1]->wall));
-      row.cpu[kStages[s]].push_back(marks[s + 1]->cpu_ms - marks[s]->cpu_ms);
+    benchmark::DoNotOptimize(result.labels.data());
+    double post_wall = 0, post_cpu = 0;
+    for (const std::string& name : kStages) {
+      row.stage[name].push_back(wall[name]);
+      row.cpu[name].push_back(cpu[name]);
+      if (name != "projection" && name != "network") post_wall += wall[name], post_cpu += cpu[name];
     }
-    row.stage["post_network"].push_back(ms(t2.wall, t9.wall));
-    row.cpu["post_network"].push_back(t9.cpu_ms - t2.cpu_ms);
-    row.stage["total"].push_back(ms(t0.wall, t9.wall));
-    row.cpu["total"].push_back(t9.cpu_ms - t0.cpu_ms);
-    state.SetIterationTime(std::chrono::duration<double>(t9.wall - t0.wall).count());
-    if (first) {
-      row.matches_pipeline = labels == reference;
-      row.foreground = fg.points.size();
-      row.cells = grid.cellCount();
-      row.instances = instances;
-      first = false;
-    }
+    row.stage["post_network"].push_back(post_wall);
+    row.cpu["post_network"].push_back(post_cpu);
+    row.stage["total"].push_back(ms(t0.wall, t1.wall));
+    row.cpu["total"].push_back(t1.cpu_ms - t0.cpu_ms);
+    state.SetIterationTime(std::chrono::duration<double>(t1.wall - t0.wall).count());
   }
+  pipeline.setStageObserver({});
   state.counters["network_ms"] = median(row.stage["network"]);
   state.counters["post_network_ms"] = median(row.stage["post_network"]);
   state.counters["fps"] = 1000.0 / median(row.stage["total"]);
@@ -318,27 +287,27 @@ void printTables() {
     std::printf("\n## Pipeline, %zu-point scan, 64 x 2048, %d LibTorch threads, median of %d runs (ms)\n\n",
                 scan().size(), g_threads, g_runs);
     std::printf("| preset | weights | params | network | post-network | total | FPS | projection | foreground | "
-                "BEV grid | SMA MLP | SMA | BFS | back-projection | voting | same labels as segment() |\n");
-    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+                "BEV grid | SMA MLP | SMA | BFS | instance ids | back-projection | voting |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [preset, r] : g_pipeline) {
       auto m = [&](const char* s) { return median(r.stage.at(s)); };
-      std::printf("| %s | %s | %lld | %.1f | %.1f | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.2f | %s |\n",
+      std::printf("| %s | %s | %lld | %.1f | %.1f | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.2f |\n",
                   preset.c_str(), r.weights.c_str(), static_cast<long long>(r.params), m("network"), m("post_network"),
                   m("total"), 1000.0 / m("total"), m("projection"), m("foreground"), m("bev_grid"), m("sma_mlp"),
-                  m("sma"), m("bfs"), m("back_projection"), m("voting"), r.matches_pipeline ? "yes" : "NO");
+                  m("sma"), m("bfs"), m("instances"), m("back_projection"), m("voting"));
     }
     std::printf("\nSame stages, process CPU time (all threads), median ms:\n\n");
     std::printf("| preset | network | post-network | total | projection | foreground | BEV grid | SMA MLP | SMA | BFS | "
-                "back-projection | voting |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "instance ids | back-projection | voting |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [preset, r] : g_pipeline) {
       auto c = [&](const char* s) { return median(r.cpu.at(s)); };
-      std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.2f |\n", preset.c_str(),
-                  c("network"), c("post_network"), c("total"), c("projection"), c("foreground"), c("bev_grid"),
-                  c("sma_mlp"), c("sma"), c("bfs"), c("back_projection"), c("voting"));
+      std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.2f |\n",
+                  preset.c_str(), c("network"), c("post_network"), c("total"), c("projection"), c("foreground"),
+                  c("bev_grid"), c("sma_mlp"), c("sma"), c("bfs"), c("instances"), c("back_projection"), c("voting"));
     }
     for (const auto& [preset, r] : g_pipeline)
-      std::printf("\n%s: %s; %zu foreground points, %zu BEV cells, %zu instances (first run)\n", preset.c_str(),
-                  r.describe.c_str(), r.foreground, r.cells, r.instances);
+      std::printf("\n%s: %s; %zu foreground pixels, %zu instances (first run)\n", preset.c_str(),
+                  r.describe.c_str(), r.foreground, r.instances);
   }
   if (!g_blocks.empty()) {
     std::printf("\n## Blocks of one forward pass, median ms over %d runs\n\n| block |", g_runs);

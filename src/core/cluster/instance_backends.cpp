@@ -10,9 +10,10 @@
 #include <pcl/segmentation/extract_clusters.h>
 
 #include "pcl_smac/core/bev/bev_grid.h"
-#include "pcl_smac/core/error.h"
 #include "pcl_smac/core/bev/radius_bfs.h"
 #include "pcl_smac/core/bev/sma.h"
+#include "pcl_smac/core/error.h"
+#include "pcl_smac/core/stage_observer.h"
 
 namespace pcl_smac {
 
@@ -127,8 +128,10 @@ std::vector<std::uint32_t> BfsBackend::cluster(const ForegroundPoints& points, c
 std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, const SmaAttention& attention) const {
   points.validate();
   const BevGrid grid(points.shifted_xy, cell_size_, points.features, points.feature_dim, max_cells_);
+  stageDone("bev_grid");
   const std::vector<float> logits =
       attention ? attention(grid.meanFeatureMatrix(), grid.cellCount()) : std::vector<float>();
+  stageDone("sma_mlp");
   // The cells' majority classes, once, for the per-class kernels and radii.
   const std::vector<int> majority = kernel_by_class_.empty() && radius_by_class_.empty()
                                         ? std::vector<int>()
@@ -137,7 +140,10 @@ std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, 
       kernel_by_class_.empty()
           ? sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_})
           : sparseMultiDirectionalAttention(grid, logits, valuePerCell(majority, kernel_, kernel_by_class_));
-  return cellsToPoints(grid, attended, radius_, majority, radius_by_class_);
+  stageDone("sma");
+  std::vector<std::uint32_t> ids = cellsToPoints(grid, attended, radius_, majority, radius_by_class_);
+  stageDone("bfs");
+  return ids;
 }
 
 std::vector<std::uint32_t> HdbscanBackend::cluster(const ForegroundPoints& points, const SmaAttention&) const {

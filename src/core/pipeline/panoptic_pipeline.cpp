@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/stage_observer.h"
 #include "pcl_smac/core/pipeline/voting.h"
 
 namespace pcl_smac {
@@ -162,12 +163,15 @@ PanopticPipeline::PanopticPipeline(std::shared_ptr<SemanticBackend> backend, Cla
 }
 
 PanopticResult PanopticPipeline::segment(const Cloud& cloud) const {
+  const ScopedStageObserver observing(&observer_);
   PanopticResult r;
   auto t = std::chrono::steady_clock::now();
   const RangeImage image = projection_.project(cloud);                                    // range view
   r.projection_ms = msSince(t);
+  stageDone("projection");
   const PixelPrediction prediction = backend_->predict(image);                            // semantics, offsets
   r.network_ms = msSince(t);
+  stageDone("network");
   finish(cloud, image, prediction, r, t);
   return r;
 }
@@ -175,11 +179,13 @@ PanopticResult PanopticPipeline::segment(const Cloud& cloud) const {
 std::vector<PanopticResult> PanopticPipeline::segmentBatch(const std::vector<const Cloud*>& clouds) const {
   std::vector<PanopticResult> results(clouds.size());
   if (clouds.empty()) return results;
+  const ScopedStageObserver observing(&observer_);
   auto t = std::chrono::steady_clock::now();
   std::vector<RangeImage> images;
   images.reserve(clouds.size());
   for (const Cloud* cloud : clouds) images.push_back(projection_.project(*cloud));
   const double projection_ms = msSince(t);
+  stageDone("projection");
   std::vector<const RangeImage*> views;
   for (const auto& image : images) views.push_back(&image);
   const std::vector<PixelPrediction> predictions = backend_->predictBatch(views);
@@ -187,6 +193,7 @@ std::vector<PanopticResult> PanopticPipeline::segmentBatch(const std::vector<con
     throw Error("semantic backend returned " + std::to_string(predictions.size()) + " predictions for " +
                 std::to_string(images.size()) + " range images");
   const double network_ms = msSince(t);
+  stageDone("network");
   for (std::size_t i = 0; i < clouds.size(); ++i) {
     results[i].projection_ms = projection_ms;
     results[i].network_ms = network_ms;
@@ -199,19 +206,23 @@ std::vector<PanopticResult> PanopticPipeline::segmentBatch(const std::vector<con
 void PanopticPipeline::finish(const Cloud& cloud, const RangeImage& image, const PixelPrediction& prediction,
                               PanopticResult& r, std::chrono::steady_clock::time_point& t) const {
   const Foreground fg = selectForeground(image, prediction, classes_);                    // P_th shifted -> P_s
+  stageDone("foreground");
   SmaAttention attention;
   if (backend_->hasSmaHead())
     attention = [this](const std::vector<float>& f, std::size_t n) { return backend_->smaAttentionLogits(f, n); };
   const std::vector<std::uint32_t> ids =                                                  // BEV -> SMA -> BFS
       clusterForeground(*instances_, fg.points, attention, params_.instance.per_class);
   r.instance_ms = msSince(t);
+  stageDone("instances");
   const std::vector<std::uint32_t> pixel_instance = instancesToPixels(image, fg, ids);    // back to pixels
   r.points = labelPoints(image, cloud, prediction.semantic, pixel_instance, params_.use_knn, params_.knn,  // every point
                          params_.knn_lost_points_only, threads_);
+  stageDone("back_projection");
   r.instance_count = removeSmallInstances(r.points.instance, params_.min_points_per_instance);
   majorityVote(r.points.semantic, r.points.instance, params_.vote_min_share);             // fusion
   r.labels = encodeLabels(r.points, classes_);                                            // raw | inst << 16
   r.labelling_ms = msSince(t);
+  stageDone("voting");
   r.foreground_pixels = fg.pixels.size();
 }
 

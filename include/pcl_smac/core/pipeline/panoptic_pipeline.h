@@ -19,6 +19,7 @@
 #include "pcl_smac/core/range/knn.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/range/range_projection.h"
+#include "pcl_smac/core/stage_observer.h"
 #include "pcl_smac/core/pipeline/semantic_backend.h"
 
 namespace pcl_smac {
@@ -149,6 +150,10 @@ class PanopticPipeline {
   void setNumberOfThreads(int threads);
   int numberOfThreads() const { return threads_; }
 
+  /// Calls `observer` at the end of every stage of segment() and segmentBatch(), on their
+  /// thread (core/stage_observer.h has the stage names). Empty: none.
+  void setStageObserver(StageObserver observer) { observer_ = std::move(observer); }
+
  private:
   /// Everything after the network: foreground, clustering, labels, voting (times from t).
   void finish(const Cloud& cloud, const RangeImage& image, const PixelPrediction& prediction, PanopticResult& r,
@@ -159,6 +164,7 @@ class PanopticPipeline {
   RangeProjection projection_;
   std::unique_ptr<InstanceBackend> instances_;
   int threads_ = 0;
+  StageObserver observer_;
 };
 
 }  // namespace pcl_smac
