@@ -15,7 +15,7 @@
 #include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/eval/panoptic_evaluator.h"
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #ifdef PCL_SMAC_HAVE_SIM
 #include "pcl_smac/sim/simulator.h"
 #endif

@@ -29,7 +29,7 @@
 #include "pcl_smac/core/range/laser_runs.h"
 #include "pcl_smac/core/eval/panoptic_evaluator.h"
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #include "pcl_smac/sim/scan_statistics.h"
 #include "pcl_smac/sim/simulator.h"
 

@@ -23,7 +23,7 @@
 #include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/formats.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #include "pcl_smac/net/distributed.h"
 #include "pcl_smac/net/trainer.h"
 #include "pcl_smac/net/model_io.h"

@@ -11,7 +11,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/read_file.h"
 #include "header_fields.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #include "pcl_smac/net/distributed.h"
 #include "pcl_smac/net/training_step.h"
 

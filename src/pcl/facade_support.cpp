@@ -10,7 +10,7 @@
 #include "pcl_smac/core/io/data_paths.h"
 
 #ifdef PCL_SMAC_HAVE_NET
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #endif
 
 namespace pcl_smac {

@@ -10,7 +10,7 @@
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #include "test_support.h"
 
 using namespace pcl_smac;

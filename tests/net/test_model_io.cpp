@@ -12,7 +12,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/pipeline/semantic_backend.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #include "pcl_smac/net/model_io.h"
 
 using namespace pcl_smac::net;

@@ -26,7 +26,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/class_config.h"
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 #include "pcl_smac/smac_panoptic_segmentation.h"
 
 using namespace pcl_smac;

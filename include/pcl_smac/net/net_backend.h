@@ -1,5 +1,5 @@
 #pragma once
-/// \file backend.h
+/// \file net_backend.h
 /// The network as a pcl_smac::SemanticBackend (the core interface the pipeline, the PCL
 /// facade and the tools use without seeing LibTorch), and the model loader registration.
 

@@ -1,4 +1,4 @@
-#include "pcl_smac/net/backend.h"
+#include "pcl_smac/net/net_backend.h"
 
 #include <algorithm>
 #include <cmath>
