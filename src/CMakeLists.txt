@@ -49,8 +49,12 @@ if(PCL_SMAC_WITH_SIM)
   pcl_smac_library(pcl_smac_sim sim
     SOURCES
       sim/backdrop.cpp sim/domain_randomization.cpp sim/lidar_model.cpp sim/mesh.cpp
-      sim/ray_caster.cpp sim/road.cpp sim/scan_statistics.cpp sim/scene_generator.cpp
-      sim/shape_statistics.cpp sim/simulator.cpp sim/thing_models.cpp
+      sim/ray_caster.cpp sim/road.cpp sim/scan_statistics.cpp sim/shape_statistics.cpp
+      sim/simulator.cpp sim/thing_models.cpp
+      # the scene generator: the shared layout, then one file per part of a scene
+      sim/scene_generator.cpp sim/scene_layout.cpp sim/occupancy_map.cpp sim/terrain_profile.cpp
+      sim/streets.cpp sim/frontage.cpp sim/vegetation.cpp sim/street_furniture.cpp
+      sim/vehicles.cpp sim/pedestrians.cpp
     PUBLIC_LIBS pcl_smac_core
     PRIVATE_LIBS embree TBB::tbb)
 endif()

@@ -1,0 +1,62 @@
+#include "scene_layout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "pcl_smac/core/error.h"
+
+namespace pcl_smac::sim::detail {
+namespace {
+
+/// Whether q lies within `offset` (a Road member: the curb, the corridor's edge) of the
+/// centreline, plus `margin`, of any road other than `except`.
+bool onAnyRoad(const std::vector<Road>& roads, const V2& q, int except, float margin, float (Road::*offset)(int) const) {
+  for (int r = 0; r < static_cast<int>(roads.size()); ++r) {
+    if (r == except) continue;
+    const Road& road = roads[r];
+    if (road.covers(q, (road.*offset)(0), (road.*offset)(1), margin)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::uint32_t ScenePart::stuff(std::uint16_t semantic, float albedo, float no_return, float transmission) {
+  SurfaceTag t;
+  t.semantic = semantic;
+  t.albedo = std::clamp(albedo, 0.01f, 1.0f);
+  t.no_return = no_return;
+  t.transmission = transmission;
+  return m_.addTag(t);
+}
+
+std::uint16_t ScenePart::newInstance() {
+  if (layout_.next_instance >= 65535) throw Error("scene has more than 65534 things");
+  return static_cast<std::uint16_t>(layout_.next_instance++);
+}
+
+bool ScenePart::inCarriage(const V2& q, int except, float margin) const {
+  return onAnyRoad(scene_.roads, q, except, margin, &Road::curbOffset);
+}
+
+bool ScenePart::inCorridor(const V2& q, int except, float margin) const {
+  return onAnyRoad(scene_.roads, q, except, margin, &Road::corridorOffset);
+}
+
+bool ScenePart::footprintClear(const Footprint& f, float margin) const {
+  const V2 ax(std::cos(f.yaw), std::sin(f.yaw)), ay(-std::sin(f.yaw), std::cos(f.yaw));
+  for (int i = 0; i < 5; ++i) {
+    const V2 q = i == 4 ? f.centre
+                        : f.centre + ((i & 1) ? 1.f : -1.f) * f.half.x() * ax + ((i & 2) ? 1.f : -1.f) * f.half.y() * ay;
+    if (inCorridor(q, -1, margin)) return false;
+  }
+  return true;
+}
+
+Eigen::Affine3f ScenePart::roadPose(const Road& road, float s, float lateral, float z, float yaw_offset) const {
+  const V2 q = road.point(s, lateral);
+  return poseXYZYaw(q.x(), q.y(), z, road.headingAt(s) + yaw_offset);
+}
+
+}  // namespace pcl_smac::sim::detail
