@@ -40,10 +40,12 @@ void Frontage::addEndCap(int r, bool at_end) {
   if (!footprintClear(f, 0.0f) || !reserve(f)) return;
   const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), -0.8f, yaw);
   if (rng_.chance(0.7)) {
-    m_.addBox(pose, V3(-depth / 2, -half, 0), V3(depth / 2, half, 0.8f + u(6, 20)), stuff(kBuilding, u(0.4, 0.6)));
+    const auto wall = stuff(kBuilding, u(0.4, 0.6));
+    m_.addBox(pose, V3(-depth / 2, -half, 0), V3(depth / 2, half, 0.8f + u(6, 20)), wall);
   } else {
     for (float y = -half; y < half; y += u(3, 6)) vegetation_.addTree(road.point(s, y), false);
-    m_.addBlob(pose, V3(0, 0, 0.8f), V3(depth / 2, half, u(2, 4)), 4, 12, 0.3f, rng_, stuff(kVegetation, u(0.33, 0.48)));
+    const auto leaves = stuff(kVegetation, u(0.33, 0.48));
+    m_.addBlob(pose, V3(0, 0, 0.8f), V3(depth / 2, half, u(2, 4)), 4, 12, 0.3f, rng_, leaves);
   }
 }
 
@@ -79,7 +81,10 @@ void Frontage::buildingRow(int r, int side, float s0, float s1) {
     const float w = std::min(u(8, 28), s1 - s);
     if (w >= 6) building(road, side, s, s + w, setback + (rng_.chance(0.3) ? u(0, 3) : 0.0f));
     const float gap = rng_.chance(0.5) ? u(0, 0.5) : u(1.5, 6);
-    if (gap > 1.5f) vegetation_.addBush(road.point(s + w + gap / 2, (side == 0 ? -1.0f : 1.0f) * (road.corridorOffset(side) + setback + u(1, 4))), u(0.6, 1.6));
+    if (gap > 1.5f) {
+      const float size = u(0.6, 1.6), depth = u(1, 4);
+      vegetation_.addBush(road.point(s + w + gap / 2, (side == 0 ? -1.0f : 1.0f) * (road.corridorOffset(side) + setback + depth)), size);
+    }
     s += w + gap;
   }
   if (setback > 2.5f && rng_.chance(0.5)) vegetation_.addShrubBand(road, side, s0, s1, setback - u(1.2, 2.0), setback - 0.2f);
@@ -180,11 +185,17 @@ void Frontage::green(int r, int side, float s0, float s1) {
     vegetation_.addTree(road.point(s, sg * (edge + d)), false);
   }
   const int bushes = static_cast<int>((s1 - s0) * u(0.2, 0.6));
-  for (int i = 0; i < bushes; ++i) vegetation_.addBush(road.point(u(s0, s1), sg * (edge + u(0.8, 15))), u(0.5, 2.0));
+  for (int i = 0; i < bushes; ++i) {
+    const float size = u(0.5, 2.0), depth = u(0.8, 15), s = u(s0, s1);
+    vegetation_.addBush(road.point(s, sg * (edge + depth)), size);
+  }
   // Distant backdrop: a row of trees or buildings far back closes the view.
   if (rng_.chance(0.6)) for (float s = s0; s < s1; s += u(5, 10)) vegetation_.addTree(road.point(s, sg * (edge + u(25, 35))), false);
   else building(road, side, s0 + 1, s1 - 1, u(25, 35));
-  if (rng_.chance(0.25)) furniture_.addClutter(road.point(u(s0, s1), sg * (edge + u(2, 10))), road.headingAt(s0));
+  if (rng_.chance(0.25)) {
+    const float depth = u(2, 10), s = u(s0, s1);
+    furniture_.addClutter(road.point(s, sg * (edge + depth)), road.headingAt(s0));
+  }
 }
 
 void Frontage::parkingLot(int r, int side, float s0, float s1) {
@@ -214,7 +225,8 @@ void Frontage::parkingLot(int r, int side, float s0, float s1) {
       if (rng_.chance(0.5 * p_.thing_density)) {
         const float lat = sg * (edge + row);
         const V2 q = road.point(s + size.width / 2, lat);
-        const float yaw = road.headingAt(s) + kPi / 2 + (rng_.chance(0.5) ? kPi : 0.0f) + u(-0.06, 0.06);
+        const float facing = rng_.chance(0.5) ? kPi : 0.0f;
+        const float yaw = road.headingAt(s) + kPi / 2 + facing + u(-0.06, 0.06);
         const Footprint f{q, V2(size.length / 2, size.width / 2), yaw};
         if (reserve(f)) {
           ThingLabel label{kCar, newInstance(), carAlbedo()};
@@ -242,9 +254,15 @@ void Frontage::yard(int r, int side, float s0, float s1) {
     // A shed or container (other-structure) and some clutter.
     const float w = u(2.5, 6), d = u(2, 4);
     const Footprint shed{c, V2(w / 2, d / 2), road.headingAt(sm)};
-    if (reserve(shed)) m_.addBox(pose, V3(-w / 2, -d / 2, 0), V3(w / 2, d / 2, u(2.2, 3.2)), stuff(kOtherStructure, u(0.3, 0.5)));
+    if (reserve(shed)) {
+      const auto walls = stuff(kOtherStructure, u(0.3, 0.5));
+      m_.addBox(pose, V3(-w / 2, -d / 2, 0), V3(w / 2, d / 2, u(2.2, 3.2)), walls);
+    }
   }
-  for (int i = rng_.uniformInt(1, 4); i > 0; --i) furniture_.addClutter(road.point(u(s0, s1), sg * (edge + u(1.5, depth))), road.headingAt(s0));
+  for (int i = rng_.uniformInt(1, 4); i > 0; --i) {
+    const float back = u(1.5, depth), s = u(s0, s1);
+    furniture_.addClutter(road.point(s, sg * (edge + back)), road.headingAt(s0));
+  }
   building(road, side, s0 + 1, s1 - 1, depth + u(1, 4));
 }
 

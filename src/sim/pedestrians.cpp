@@ -19,7 +19,11 @@ void Pedestrians::addSidewalkGroups(int r, int side) {
     if (inCarriage(road.point(s, lat), r, 0.5f)) continue;
     const int size = rng_.chance(0.4 + 0.4 * p_.crowdedness) ? rng_.uniformInt(2, 2 + static_cast<int>(4 * p_.crowdedness)) : 1;
     const bool walking = rng_.chance(p_.moving_share);
-    const float speed = walking ? u(0.8, 1.7) * (rng_.chance(0.5) ? 1.0f : -1.0f) : 0.0f;
+    float speed = 0.0f;
+    if (walking) {
+      speed = u(0.8, 1.7);
+      if (!rng_.chance(0.5)) speed = -speed;
+    }
     const float spacing = static_cast<float>(0.45 + 0.5 * (1.0 - p_.crowdedness) * rng_.uniform());
     for (int k = 0; k < size; ++k) {
       const float ds = (k % 2) * spacing * u(0.8, 1.2) + (k / 2) * spacing * 1.2f;
@@ -62,11 +66,14 @@ void Pedestrians::placePerson(const V2& c, float yaw, int r, bool walking, float
     thing.s = s;
     thing.lateral = lat;
     thing.speed = speed;
-    addPerson(thing.mesh, poseXYZYaw(0, 0, z, speed < 0 ? kPi : 0.0f), height, u(0.3, 1.0), {kMovingPerson, newInstance(), u(0.15, 0.4)},
-              rng_);
+    const ThingLabel label{kMovingPerson, newInstance(), u(0.15, 0.4)};
+    const float stride = u(0.3, 1.0);
+    addPerson(thing.mesh, poseXYZYaw(0, 0, z, speed < 0 ? kPi : 0.0f), height, stride, label, rng_);
     scene_.moving.push_back(std::move(thing));
   } else {
-    addPerson(m_, poseXYZYaw(c.x(), c.y(), z, yaw), height, u(0, 0.4), {kPerson, newInstance(), u(0.15, 0.4)}, rng_);
+    const ThingLabel label{kPerson, newInstance(), u(0.15, 0.4)};
+    const float stride = u(0, 0.4);
+    addPerson(m_, poseXYZYaw(c.x(), c.y(), z, yaw), height, stride, label, rng_);
   }
 }
 

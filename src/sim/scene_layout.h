@@ -4,7 +4,9 @@
 /// generator): the stream of draws, the scene and its static mesh, the thing instance ids,
 /// the occupancy map and the ground's profile. Every part draws from the one stream and
 /// claims ground in the one map, in the order SceneBuilder calls them, so that the same seed
-/// gives the same scene.
+/// gives the same scene. No expression draws twice where C++ leaves the order open (the
+/// arguments of one call, the operands of one operator): each draw is its own statement or
+/// declarator, so every compiler draws in the same order.
 
 #include <cstdint>
 

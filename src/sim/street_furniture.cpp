@@ -107,8 +107,9 @@ void StreetFurniture::addClutter(const V2& c, float yaw) {
   occupy(f);
   const float z = inCorridor(c, -1, 0.0f) ? scene_.roads[0].curb_height : groundZ(c);
   // Some clutter is unlabeled in SemanticKITTI too (objects the annotators could not name).
-  m_.addBox(poseXYZYaw(c.x(), c.y(), z, yaw), V3(-w / 2, -d / 2, 0), V3(w / 2, d / 2, h),
-            stuff(rng_.chance(0.35) ? kUnlabeled : kOtherObject, u(0.25, 0.45)));
+  const float albedo = u(0.25, 0.45);
+  const std::uint16_t semantic = rng_.chance(0.35) ? kUnlabeled : kOtherObject;
+  m_.addBox(poseXYZYaw(c.x(), c.y(), z, yaw), V3(-w / 2, -d / 2, 0), V3(w / 2, d / 2, h), stuff(semantic, albedo));
 }
 
 void StreetFurniture::addBicycleRack(const Road& road, float s, float lat, int side) {

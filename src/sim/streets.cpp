@@ -27,7 +27,10 @@ void Streets::layOutRoads() {
   Road main;
   drawCrossSection(main, kEgoStreet);
   main.curb_height = u(0.1, 0.16);
-  if (rng_.chance(p_.curve_probability)) main.curvature = (rng_.chance(0.5) ? 1.f : -1.f) / u(60, 250);
+  if (rng_.chance(p_.curve_probability)) {
+    const float turn = rng_.chance(0.5) ? 1.f : -1.f;
+    main.curvature = turn / u(60, 250);
+  }
   main.heading = 0.0f;
   main.s_begin = -extent;
   main.s_end = extent + ego_travel_;

@@ -14,9 +14,11 @@ void Vegetation::addTree(const V2& c, bool on_sidewalk) {
   const auto leaves = stuff(kVegetation, u(0.33, 0.48), 0.03f, 0.15f);
   m_.addBlob(pose, V3(0, 0, crown_base + crown_h / 2), V3(crown_r, crown_r * u(0.8, 1.2), crown_h / 2), 5, 9, 0.45f,
              rng_, leaves);
-  if (rng_.chance(0.4))  // a second lobe makes crowns irregular
-    m_.addBlob(pose, V3(u(-1, 1) * crown_r * 0.5f, u(-1, 1) * crown_r * 0.5f, crown_base + crown_h * 0.7f),
-               V3(crown_r * 0.6f, crown_r * 0.6f, crown_h * 0.35f), 5, 8, 0.4f, rng_, leaves);
+  if (rng_.chance(0.4)) {  // a second lobe makes crowns irregular
+    const float dy = u(-1, 1) * crown_r * 0.5f, dx = u(-1, 1) * crown_r * 0.5f;
+    m_.addBlob(pose, V3(dx, dy, crown_base + crown_h * 0.7f), V3(crown_r * 0.6f, crown_r * 0.6f, crown_h * 0.35f), 5, 8, 0.4f,
+               rng_, leaves);
+  }
 }
 
 void Vegetation::addTreeBehindSidewalk(const Road& road, int side, float s, float depth) {
@@ -30,8 +32,9 @@ void Vegetation::addBush(const V2& c, float size) {
   if (!free(f) || inCorridor(c, -1, 0.2f + size)) return;
   occupy(f);
   const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), groundZ(c), u(0, 6.28));
-  m_.addBlob(pose, V3(0, 0, size * 0.5f), V3(size, size * u(0.6, 1.0), size * u(0.5, 0.9)), 4, 7, 0.4f, rng_,
-             stuff(kVegetation, u(0.33, 0.48)));
+  const auto leaves = stuff(kVegetation, u(0.33, 0.48));
+  const float half_height = size * u(0.5, 0.9), half_width = size * u(0.6, 1.0);
+  m_.addBlob(pose, V3(0, 0, size * 0.5f), V3(size, half_width, half_height), 4, 7, 0.4f, rng_, leaves);
 }
 
 void Vegetation::addShrubBand(const Road& road, int side, float s0, float s1, float d0, float d1) {

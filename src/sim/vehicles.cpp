@@ -59,7 +59,8 @@ void Vehicles::addParkedRow(int r, int side) {
       // Someone next to the car: on the sidewalk by the door or in the gap to the next car.
       if (rng_.chance(0.15 + 0.3 * crowd)) {
         const float side_off = rng_.chance(0.6) ? sg * (size.width / 2 + u(0.25, 0.6)) : -sg * (size.width / 2 + u(0.3, 0.6));
-        pedestrians_.placePerson(road.point(sm + u(-1.5, 1.5), lat + side_off), road.headingAt(sm) + u(-3, 3), r, false, 0, 0);
+        const float turn = u(-3, 3), along = u(-1.5, 1.5);
+        pedestrians_.placePerson(road.point(sm + along, lat + side_off), road.headingAt(sm) + turn, r, false, 0, 0);
       }
     }
     s += size.length + gap;
