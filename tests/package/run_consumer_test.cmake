@@ -7,6 +7,7 @@
 #     finds no LibTorch, the facade runs with the consumer's own SemanticBackend, and asking
 #     for the network component fails.
 # Fails on any step's error.
+cmake_minimum_required(VERSION 3.16)  # policies of script mode (IN_LIST, list(POP_FRONT))
 file(REMOVE_RECURSE ${WORK_DIR})
 
 function(run what)
