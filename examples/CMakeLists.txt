@@ -1,8 +1,6 @@
-# Programs on the facade: smac_segment and smac_infer (installed), the drop-in example that
-# the README shows, and the screenshot helper of scripts/pcl_viewer_check.sh (needs PCL's
-# visualization component).
-pcl_smac_tool(smac_segment SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/smac_segment.cpp LIBS pcl_smac_facade)
-pcl_smac_tool(smac_infer SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/smac_infer.cpp LIBS pcl_smac_facade)
+# Small programs that show the API (not installed): the drop-in example that the README
+# shows, and the screenshot helper of scripts/pcl_viewer_check.sh (needs PCL's visualization
+# component). The installed programs on the facade, smac_segment and smac_infer, are tools/.
 
 add_executable(smac_drop_in smac_drop_in.cpp)
 target_link_libraries(smac_drop_in PRIVATE pcl_smac::pcl_smac)

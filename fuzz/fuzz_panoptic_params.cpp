@@ -1,6 +1,7 @@
 // Fuzzes PanopticParams::parse (the pipeline's YAML parameters): malformed text must end
-// in pcl_smac::Error; accepted parameters must build their instance backend (or be
-// refused with pcl_smac::Error) and cluster a small fixed scene in bounded time and memory.
+// in pcl_smac::Error; accepted parameters must build their instance backend against the
+// bundled class table (or be refused with pcl_smac::Error, e.g. for a class name that is
+// not a thing class) and cluster a small fixed scene in bounded time and memory.
 #include <cmath>
 
 #include "fuzz_support.h"
@@ -9,6 +10,12 @@
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 
 namespace {
+
+// The class table the per-class names resolve against (the bundled SemanticKITTI one).
+const pcl_smac::ClassConfig& classes() {
+  static const pcl_smac::ClassConfig table = pcl_smac::ClassConfig::loadDefault();
+  return table;
+}
 
 const pcl_smac::ForegroundPoints& scene() {
   static const pcl_smac::ForegroundPoints points = [] {
@@ -36,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   std::unique_ptr<pcl_smac::InstanceBackend> backend;
   try {
-    backend = pcl_smac::makeInstanceBackend(params.instance);
+    backend = pcl_smac::makeInstanceBackend(params.instance, classes());
   } catch (const pcl_smac::Error&) {
     return 0;
   }

@@ -11,5 +11,5 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" --target smac_segment >/dev/null
 out="${DEMO_OUTPUT:-$PWD/demo_output}"
 mkdir -p "$out"
-"$build/examples/smac_segment" "$here/data/samples/sim_hdl64.bin" "$out/sample.pcd" --color \
+"$build/tools/smac_segment" "$here/data/samples/sim_hdl64.bin" "$out/sample.pcd" --color \
   --labels "$here/data/samples/sim_hdl64.label"

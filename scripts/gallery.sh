@@ -26,7 +26,7 @@ shared="$(realpath "${PCL_SMAC_SHARED_DATA:-$root/../shared/data}")"
 build="$(realpath "$build")"
 [ -n "$log" ] && log="$(realpath "$log")"
 [ -n "$model" ] && model="$(realpath --relative-to="$root" "$model")"
-for t in examples/smac_segment tools/smac_simulate tools/smac_plot_training; do
+for t in tools/smac_segment tools/smac_simulate tools/smac_plot_training; do
   [ -x "$build/$t" ] || { echo "gallery: $build/$t is not built" >&2; exit 1; }
 done
 for f in semantickitti/sequences/00/velodyne/000000.bin semantickitti/sequences/00/labels/000000.label \
@@ -65,7 +65,7 @@ segment() {  # name title input [smac_segment options...]
   shift 3
   local cmd=(smac_segment "$input" "$name.pcd" --color "${model_args[@]}" "$@")
   local text
-  text="$("$build/examples/smac_segment" "$input" "$work/$name.pcd" --color "${model_args[@]}" "$@")"
+  text="$("$build/tools/smac_segment" "$input" "$work/$name.pcd" --color "${model_args[@]}" "$@")"
   cp "$work/$name.png" "$work/$name"_key.csv "$work/gallery/"
   {
     echo "## $title"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # pcl_viewer check: segments the bundled simulated scan with smac_segment --color (the
 # shipped model when there is one, else the scan's ground truth as semantics), reads the
-# coloured PCD back with PCL (field check in tests/pcl/test_examples.cpp), opens it in
+# coloured PCD back with PCL (field check in tests/pcl/test_facade_tools.cpp), opens it in
 # pcl_viewer under Xvfb (it must load every point and keep running), and saves a
 # screenshot through PCL's visualiser (smac_screenshot) to docs/pcl_viewer_screenshot.png.
 # Needs: pcl-tools, xvfb (scripts/setup.sh installs both).
@@ -18,7 +18,7 @@ if ! ls data/models/*.smac > /dev/null 2>&1; then
   semantics+=(--oracle)
   echo "pcl_viewer_check: no shipped model yet; using the ground truth as semantics"
 fi
-"$build/examples/smac_segment" data/samples/sim_hdl64.bin "$tmp/scan.pcd" "${semantics[@]}" --color
+"$build/tools/smac_segment" data/samples/sim_hdl64.bin "$tmp/scan.pcd" "${semantics[@]}" --color
 
 points=$(python3 -c "import struct,sys; print(len(open('data/samples/sim_hdl64.bin','rb').read())//16)")
 set +e

@@ -35,7 +35,7 @@ pcl_smac_library(pcl_smac_core core
     core/class_config.cpp core/stage_observer.cpp
     core/range/sensor.cpp core/range/sensor_calibration.cpp core/range/range_projection.cpp
     core/range/knn.cpp core/range/laser_runs.cpp core/range/laser_fit.cpp
-    core/bev/bev_grid.cpp core/bev/sma.cpp core/bev/radius_bfs.cpp
+    core/bev/bev_grid.cpp core/bev/sma.cpp core/bev/sma_windows.cpp core/bev/radius_bfs.cpp
     core/cluster/instance_backends.cpp core/cluster/hdbscan.cpp core/cluster/mean_shift.cpp
     core/pipeline/panoptic_pipeline.cpp core/pipeline/panoptic_params.cpp core/pipeline/semantic_backend.cpp
     core/pipeline/oracle_backend.cpp core/pipeline/voting.cpp core/pipeline/threads.cpp

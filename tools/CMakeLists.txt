@@ -22,6 +22,11 @@ endfunction()
 pcl_smac_tool(smac_project SOURCES smac_project.cpp)
 pcl_smac_tool(smac_evaluate SOURCES smac_evaluate.cpp)
 
+# The facade, as a user of pcl::SMACPanopticSegmentation runs it: one scan (smac_segment)
+# and a dataset of scans (smac_infer).
+pcl_smac_tool(smac_segment SOURCES smac_segment.cpp LIBS pcl_smac_facade)
+pcl_smac_tool(smac_infer SOURCES smac_infer.cpp LIBS pcl_smac_facade)
+
 # The simulator: the dataset writer, the realism report, the sensor fit from real scans.
 if(PCL_SMAC_WITH_SIM)
   pcl_smac_tool(smac_simulate SOURCES smac_simulate.cpp LIBS pcl_smac_sim)

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     backend->setNumberOfThreads(threads);
     PanopticParams params = net::pipelineParams(info);
     if (bfs_radius > 0) params.instance.bfs_radius = bfs_radius;
-    if (bfs_radius > 0) params.bfs_radius_by_class.clear();  // one radius asked for: for every class
+    if (bfs_radius > 0) params.instance.bfs_radius_by_class.clear();  // one radius asked for: for every class
     params.use_knn = use_knn;
     if (!params_file.empty()) {
       params = PanopticParams::parse(readWholeFile(params_file, "pipeline parameters file"), params_file, params);
@@ -73,8 +73,8 @@ int main(int argc, char** argv) {
     const PanopticPipeline pipeline(backend, classes, params, info.sensor);
     std::printf("model %s: %s; BFS radius %.2f m\n", model.c_str(), info.config.describe().c_str(),
                 params.instance.bfs_radius);
-    for (const auto& [name, r] : params.bfs_radius_by_class) std::printf("  BFS radius of %s: %.2f m\n", name.c_str(), r);
-    for (const auto& [name, k] : params.sma_kernel_by_class)
+    for (const auto& [name, r] : params.instance.bfs_radius_by_class) std::printf("  BFS radius of %s: %.2f m\n", name.c_str(), r);
+    for (const auto& [name, k] : params.instance.sma_kernel_by_class)
       std::printf("  SMA kernel of %s: %d%s\n", name.c_str(), k, k == 0 ? " (no attention)" : "");
     if (sim_scans > 0) {
 #ifdef PCL_SMAC_HAVE_SIM

@@ -70,41 +70,41 @@ class SMACPanopticSegmentation : public PCLBase<PointT> {
   pcl_smac::SensorParams getSensor() const;
 
   /// BEV cell side in metres. Default 0.5 (paper).
-  void setCellSize(float size) { params_.instance.cell_size = size; invalidate(); }
-  float getCellSize() const { return params_.instance.cell_size; }
+  void setCellSize(float size) { params_.instance.sma.cell_size = size; invalidate(); }
+  float getCellSize() const { return static_cast<float>(params_.instance.sma.cell_size); }
   /// One SMA kernel size K for every class (clears the per-class kernels). Default 7
   /// (paper), except the classes of getKernelSizeByClass().
   void setKernelSize(int k) {
-    params_.instance.sma_kernel = k;
-    params_.sma_kernel_by_class.clear();
+    params_.instance.sma.kernel_size = k;
+    params_.instance.sma_kernel_by_class.clear();
     invalidate();
   }
-  int getKernelSize() const { return params_.instance.sma_kernel; }
+  int getKernelSize() const { return params_.instance.sma.kernel_size; }
   /// SMA kernel size per thing class by name (0 = no attention: the class's cells keep
   /// their mean shifted position); the classes not listed use getKernelSize(). Default:
-  /// PanopticParams::defaultSmaKernelByClass() (bicycle 0). An unknown name makes
+  /// InstanceParams::defaultSmaKernelByClass() (bicycle 0). An unknown name makes
   /// segment() fail naming it.
   void setKernelSizeByClass(const std::map<std::string, int>& kernels) {
-    params_.sma_kernel_by_class = kernels;
+    params_.instance.sma_kernel_by_class = kernels;
     invalidate();
   }
-  const std::map<std::string, int>& getKernelSizeByClass() const { return params_.sma_kernel_by_class; }
+  const std::map<std::string, int>& getKernelSizeByClass() const { return params_.instance.sma_kernel_by_class; }
   /// One BFS radius r in metres for every class (clears the per-class radii). Without a
   /// call, each thing class has its own (getBfsRadiusByClass()); 0.75 for any other.
   void setBfsRadius(float r) {
     params_.instance.bfs_radius = r;
-    params_.bfs_radius_by_class.clear();
+    params_.instance.bfs_radius_by_class.clear();
     invalidate();
   }
   float getBfsRadius() const { return params_.instance.bfs_radius; }
   /// BFS radius per thing class by name (e.g. {{"car", 1.0f}, {"person", 0.3f}}); the
-  /// classes not listed use getBfsRadius(). Default: PanopticParams::defaultBfsRadiusByClass().
+  /// classes not listed use getBfsRadius(). Default: InstanceParams::defaultBfsRadiusByClass().
   /// An unknown name makes segment() fail naming it.
   void setBfsRadiusByClass(const std::map<std::string, float>& radii) {
-    params_.bfs_radius_by_class = radii;
+    params_.instance.bfs_radius_by_class = radii;
     invalidate();
   }
-  const std::map<std::string, float>& getBfsRadiusByClass() const { return params_.bfs_radius_by_class; }
+  const std::map<std::string, float>& getBfsRadiusByClass() const { return params_.instance.bfs_radius_by_class; }
   /// Most occupied BEV cells a scan may produce (smac / bfs backends); segment() fails
   /// with PCL_ERROR naming both counts beyond it. Default 2^20; 0 = no limit.
   void setMaxBevCells(std::size_t n) { params_.instance.max_bev_cells = n; invalidate(); }

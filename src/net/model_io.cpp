@@ -92,7 +92,7 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   h << "norm_mean " << joinDoubles(mean, 5) << "\n";
   h << "norm_std " << joinDoubles(stdv, 5) << "\n";
   h << "sma_cell_size " << info.sma.cell_size << "\n";
-  h << "sma_kernel " << info.sma.kernel << "\n";
+  h << "sma_kernel " << info.sma.kernel_size << "\n";
   h << "bfs_radius " << info.bfs_radius << "\n";
   for (const auto& [k, v] : info.notes) {
     std::string clean = v;
@@ -173,8 +173,8 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     }
     info.sma.cell_size = parseNumber<double>(kv, "sma_cell_size", source);
     requirePositive(info.sma.cell_size, "sma_cell_size", source);
-    info.sma.kernel = parseNumber<int>(kv, "sma_kernel", source);
-    requirePositive(info.sma.kernel, "sma_kernel", source);
+    info.sma.kernel_size = parseNumber<int>(kv, "sma_kernel", source);
+    requirePositive(info.sma.kernel_size, "sma_kernel", source);
     info.bfs_radius = parseNumber<double>(kv, "bfs_radius", source);
     requirePositive(info.bfs_radius, "bfs_radius", source);
   } catch (const Error& e) {
@@ -271,8 +271,7 @@ SmacNet copyOfNetwork(SmacNet& from, const NetConfig& config, torch::ScalarType 
 
 PanopticParams pipelineParams(const ModelInfo& info) {
   PanopticParams params;
-  params.instance.cell_size = static_cast<float>(info.sma.cell_size);
-  params.instance.sma_kernel = info.sma.kernel;
+  params.instance.sma = info.sma;
   params.instance.bfs_radius = static_cast<float>(info.bfs_radius);
   return params;
 }

@@ -7,6 +7,7 @@
 #include <c10/core/Allocator.h>
 #include <c10/util/ThreadLocalDebugInfo.h>
 
+#include "pcl_smac/core/bev/sma_windows.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/pipeline/threads.h"
@@ -147,7 +148,7 @@ std::vector<float> NetBackend::smaAttentionLogits(const std::vector<float>& cell
   const auto f = torch::from_blob(const_cast<float*>(cell_features.data()),
                                   {static_cast<int64_t>(n), static_cast<int64_t>(F)}, torch::kFloat);
   const auto l = model_.net->smaLogits(torch::nan_to_num(f, 0.0, 0.0, 0.0)).contiguous();
-  return std::vector<float>(l.data_ptr<float>(), l.data_ptr<float>() + n * 5);
+  return std::vector<float>(l.data_ptr<float>(), l.data_ptr<float>() + n * kSmaDirections);
 }
 
 void NetBackend::setNumberOfThreads(int threads) {

@@ -14,21 +14,6 @@ inline int64_t cellKey(int64_t b, int64_t ix, int64_t iy) {
 }
 }  // namespace
 
-std::vector<std::vector<std::pair<int, int>>> smaWindows(int kernel) {
-  if (kernel < 1) throw Error("SMA kernel must be positive, got " + std::to_string(kernel));
-  std::vector<std::vector<std::pair<int, int>>> w(5);
-  for (int k = 0; k <= kernel; ++k) {
-    w[0].emplace_back(0, -k);  // W
-    w[1].emplace_back(0, k);   // E
-    w[2].emplace_back(-k, 0);  // N
-    w[3].emplace_back(k, 0);   // S
-  }
-  const int h = kernel / 2;
-  for (int i = -h; i <= h; ++i)
-    for (int j = -h; j <= h; ++j) w[4].emplace_back(i, j);  // C
-  return w;
-}
-
 BevCells buildBevCells(const torch::Tensor& positions, const std::vector<int32_t>& batch,
                        const SmaParams& params) {
   if (!(params.cell_size > 0)) throw Error("SMA cell size must be positive");
@@ -59,22 +44,23 @@ BevCells buildBevCells(const torch::Tensor& positions, const std::vector<int32_t
     }
     cells.point_cell[i] = it->second;
   }
-  const auto windows = smaWindows(params.kernel);
+  std::vector<std::vector<SmaOffset>> windows;
+  for (int d = 0; d < kSmaDirections; ++d) windows.push_back(smaWindowOffsets(d, params.kernel_size));
   std::size_t L = 0;
   for (const auto& w : windows) L = std::max(L, w.size());
   const int64_t n = cells.count;
-  cells.neighbours = torch::full({n, 5, static_cast<int64_t>(L)}, n, torch::kLong);
-  cells.neighbour_mask = torch::zeros({n, 5, static_cast<int64_t>(L)}, torch::kFloat);
+  cells.neighbours = torch::full({n, kSmaDirections, static_cast<int64_t>(L)}, n, torch::kLong);
+  cells.neighbour_mask = torch::zeros({n, kSmaDirections, static_cast<int64_t>(L)}, torch::kFloat);
   auto* nb = cells.neighbours.data_ptr<int64_t>();
   auto* mk = cells.neighbour_mask.data_ptr<float>();
   for (int64_t c = 0; c < n; ++c)
-    for (int d = 0; d < 5; ++d) {
+    for (int d = 0; d < kSmaDirections; ++d) {
       std::size_t slot = 0;
       for (const auto& o : windows[d]) {
-        const auto it = index.find(cellKey(cells.cell_batch[c], cells.cell_ix[c] + o.first,
-                                           cells.cell_iy[c] + o.second));
+        const auto it = index.find(cellKey(cells.cell_batch[c], cells.cell_ix[c] + o.dx,
+                                           cells.cell_iy[c] + o.dy));
         if (it == index.end()) continue;
-        const std::size_t at = (static_cast<std::size_t>(c) * 5 + d) * L + slot++;
+        const std::size_t at = (static_cast<std::size_t>(c) * kSmaDirections + d) * L + slot++;
         nb[at] = it->second;
         mk[at] = 1.0f;
       }
@@ -96,13 +82,13 @@ torch::Tensor centresOfMass(const torch::Tensor& cell_positions, const BevCells&
   const int64_t n = cells.count;
   const auto padded = torch::cat({cell_positions, torch::zeros({1, 2}, cell_positions.options())}, 0);
   const auto gathered = padded.index_select(0, cells.neighbours.reshape({-1}))
-                            .reshape({n, 5, cells.neighbours.size(2), 2});
+                            .reshape({n, kSmaDirections, cells.neighbours.size(2), 2});
   const auto mask = cells.neighbour_mask.to(cell_positions.dtype()).unsqueeze(3);
   return (gathered * mask).sum(2) / mask.sum(2).clamp_min(1.0);
 }
 
 torch::Tensor attendedPositions(const torch::Tensor& centres, const torch::Tensor& logits) {
-  const auto pi = torch::softmax(logits, 1).unsqueeze(2);  // n x 5 x 1
+  const auto pi = torch::softmax(logits, 1).unsqueeze(2);  // n x kSmaDirections x 1
   return (centres * pi).sum(1);
 }
 

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "pcl_smac/core/bev/sma_windows.h"
+
 namespace pcl_smac::net {
 namespace {
 constexpr auto kChannelsLast = at::MemoryFormat::ChannelsLast;
@@ -27,7 +29,7 @@ SmacNetImpl::SmacNetImpl(const NetConfig& config) : config_(config) {
   sma_mlp_ = register_module("sma_mlp", torch::nn::Sequential(
                                             torch::nn::Linear(config.featureDim(), config.sma_hidden),
                                             torch::nn::ReLU(),
-                                            torch::nn::Linear(config.sma_hidden, 5)));
+                                            torch::nn::Linear(config.sma_hidden, kSmaDirections)));
   // Start SMA at equal weights (zero logits): the attention only departs from the plain
   // mean of the five centres of mass once the losses ask for it.
   auto last = sma_mlp_->ptr<torch::nn::LinearImpl>(2);

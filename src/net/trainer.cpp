@@ -176,10 +176,9 @@ LossRow Trainer::trainStep(int step) {
 
 PanopticParams Trainer::pipelineParams() const {
   PanopticParams p;
-  p.instance.cell_size = static_cast<float>(opt_.sma.cell_size);
-  p.instance.sma_kernel = opt_.sma.kernel;
+  p.instance.sma = opt_.sma;
   p.instance.bfs_radius = static_cast<float>(opt_.bfs_radius);
-  p.bfs_radius_by_class = opt_.bfs_radius_by_class;
+  p.instance.bfs_radius_by_class = opt_.bfs_radius_by_class;
   return p;
 }
 

@@ -54,37 +54,39 @@ TEST(BevGridLimit, MoreOccupiedCellsThanTheLimitIsAClearError) {
 
 TEST(BevGridLimit, BackendsApplyInstanceParamsMaxBevCells) {
   const ForegroundPoints fg = pointsOnALine(50);
+  const ClassConfig classes = ClassConfig::loadDefault();
   for (const std::string backend : {"smac", "bfs"}) {
     InstanceParams p;
     p.backend = backend;
-    EXPECT_EQ(p.max_bev_cells, InstanceParams::kDefaultMaxBevCells);
-    EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}).size(), 50u) << backend;
+    EXPECT_EQ(p.max_bev_cells, kDefaultMaxBevCells);
+    EXPECT_EQ(makeInstanceBackend(p, classes)->cluster(fg, {}).size(), 50u) << backend;
     p.max_bev_cells = 49;
-    const auto limited = makeInstanceBackend(p);
+    const auto limited = makeInstanceBackend(p, classes);
     const std::string msg = errorOf([&] { limited->cluster(fg, {}); });
     EXPECT_NE(msg.find("50 occupied cells"), std::string::npos) << backend << ": " << msg;
     p.max_bev_cells = 50;
-    EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}).size(), 50u) << backend;
+    EXPECT_EQ(makeInstanceBackend(p, classes)->cluster(fg, {}).size(), 50u) << backend;
   }
 }
 
 TEST(BevGridLimit, KernelAndBfsReachAreCapped) {
+  const ClassConfig classes = ClassConfig::loadDefault();
   InstanceParams p;
-  p.sma_kernel = InstanceParams::kMaxSmaKernel;
-  EXPECT_NO_THROW(makeInstanceBackend(p));
-  p.sma_kernel = InstanceParams::kMaxSmaKernel + 1;
-  EXPECT_NE(errorOf([&] { makeInstanceBackend(p); }).find("SMA kernel size must be in [1, 63]"), std::string::npos);
+  p.sma.kernel_size = kMaxSmaKernel;
+  EXPECT_NO_THROW(makeInstanceBackend(p, classes));
+  p.sma.kernel_size = kMaxSmaKernel + 1;
+  EXPECT_NE(errorOf([&] { makeInstanceBackend(p, classes); }).find("SMA kernel size must be in [1, 63]"), std::string::npos);
   p = InstanceParams();
-  p.cell_size = 0.5f;
+  p.sma.cell_size = 0.5;
   p.bfs_radius = 32.0f;  // 64 cells
-  EXPECT_NO_THROW(makeInstanceBackend(p));
+  EXPECT_NO_THROW(makeInstanceBackend(p, classes));
   p.bfs_radius = 32.5f;
   for (const std::string backend : {"smac", "bfs"}) {
     p.backend = backend;
-    EXPECT_NE(errorOf([&] { makeInstanceBackend(p); }).find("more than 64 cells"), std::string::npos) << backend;
+    EXPECT_NE(errorOf([&] { makeInstanceBackend(p, classes); }).find("more than 64 cells"), std::string::npos) << backend;
   }
   p.backend = "euclidean";  // the reach cap is about the BEV grid search only
-  EXPECT_NO_THROW(makeInstanceBackend(p));
+  EXPECT_NO_THROW(makeInstanceBackend(p, classes));
 }
 
 TEST(BevGridLimit, PipelineYamlSetsMaxBevCells) {

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/cluster/hdbscan.h"
 #include "pcl_smac/core/cluster/instance_backends.h"
@@ -40,9 +41,32 @@ std::vector<std::uint32_t> expectedBlobs(int count, int per_blob) {
   return e;
 }
 
+// The paper's settings for backend `name`: one BFS radius and one SMA kernel for every class.
 InstanceParams paramsFor(const std::string& name) {
   InstanceParams p;
   p.backend = name;
+  p.bfs_radius_by_class.clear();
+  p.sma_kernel_by_class.clear();
+  return p;
+}
+
+const ClassConfig& classes() {
+  static const ClassConfig table = ClassConfig::loadDefault();  // train ids: car 1, bicycle 2
+  return table;
+}
+
+std::unique_ptr<InstanceBackend> backendFor(const InstanceParams& p) { return makeInstanceBackend(p, classes()); }
+
+BfsParams bfsParams(float radius, std::map<int, float> radius_by_class = {}) {
+  BfsParams p;
+  p.radius = radius;
+  p.radius_by_class = std::move(radius_by_class);
+  return p;
+}
+
+SmacParams smacParams(int kernel_size) {
+  SmacParams p;
+  p.kernel_size = kernel_size;
   return p;
 }
 
@@ -51,7 +75,7 @@ InstanceParams paramsFor(const std::string& name) {
 class EveryBackend : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryBackend, SeparatesWellSpacedBlobsExactly) {
-  const auto backend = makeInstanceBackend(paramsFor(GetParam()));
+  const auto backend = backendFor(paramsFor(GetParam()));
   EXPECT_EQ(backend->name(), GetParam());
   for (unsigned seed : {1u, 2u, 3u}) {
     const ForegroundPoints fg = blobs(seed, 5, 60);
@@ -70,7 +94,7 @@ TEST_P(EveryBackend, InterleavedOrderKeepsMembership) {
   for (std::size_t i : perm)
     sh.push(fg.shifted_xy[2 * i], fg.shifted_xy[2 * i + 1], fg.xyz[3 * i], fg.xyz[3 * i + 1], fg.xyz[3 * i + 2],
             fg.semantic[i]);
-  const auto ids = makeInstanceBackend(paramsFor(GetParam()))->cluster(sh);
+  const auto ids = backendFor(paramsFor(GetParam()))->cluster(sh);
   std::map<std::uint32_t, std::uint32_t> blob_to_id;
   std::uint32_t next = 0;
   for (std::size_t k = 0; k < perm.size(); ++k) {
@@ -83,7 +107,7 @@ TEST_P(EveryBackend, InterleavedOrderKeepsMembership) {
 }
 
 TEST_P(EveryBackend, EmptyInputGivesNoIds) {
-  EXPECT_TRUE(makeInstanceBackend(paramsFor(GetParam()))->cluster(ForegroundPoints()).empty());
+  EXPECT_TRUE(backendFor(paramsFor(GetParam()))->cluster(ForegroundPoints()).empty());
 }
 
 TEST_P(EveryBackend, PerClassSplitsClassesThatOverlap) {
@@ -91,7 +115,7 @@ TEST_P(EveryBackend, PerClassSplitsClassesThatOverlap) {
   // class-agnostic, four per class (ids by lowest index: blob 0 class 1, blob 0 class 6, ...).
   ForegroundPoints fg = blobs(5, 2, 80);
   for (std::size_t i = 0; i < fg.size(); ++i) fg.semantic[i] = i % 2 == 0 ? 1 : 6;
-  const auto backend = makeInstanceBackend(paramsFor(GetParam()));
+  const auto backend = backendFor(paramsFor(GetParam()));
   EXPECT_EQ(clusterForeground(*backend, fg, {}, false), expectedBlobs(2, 80));
   const auto apart = clusterForeground(*backend, fg, {}, true);
   for (std::size_t i = 0; i < fg.size(); ++i) EXPECT_EQ(apart[i], (i / 80) * 2 + (i % 2) + 1) << i;
@@ -103,33 +127,33 @@ INSTANTIATE_TEST_SUITE_P(InstanceBackends, EveryBackend,
 
 TEST(InstanceBackends, UnknownNameListsTheKnownOnes) {
   try {
-    makeInstanceBackend(paramsFor("dbscan"));
+    backendFor(paramsFor("dbscan"));
     FAIL() << "no exception";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("hdbscan"), std::string::npos);
   }
   InstanceParams p;
-  p.sma_kernel = 0;
-  EXPECT_THROW(makeInstanceBackend(p), Error);
+  p.sma.kernel_size = 0;
+  EXPECT_THROW(backendFor(p), Error);
   p = InstanceParams();
   p.bfs_radius = 0;
-  EXPECT_THROW(makeInstanceBackend(p), Error);
+  EXPECT_THROW(backendFor(p), Error);
 }
 
 TEST(InstanceBackends, SinglePoint) {
   ForegroundPoints fg;
   fg.push(1, 1, 1, 1, 0, 1);
   for (const char* name : {"smac", "bfs", "meanshift", "euclidean"})
-    EXPECT_EQ(makeInstanceBackend(paramsFor(name))->cluster(fg), std::vector<std::uint32_t>{1}) << name;
+    EXPECT_EQ(backendFor(paramsFor(name))->cluster(fg), std::vector<std::uint32_t>{1}) << name;
   // HDBSCAN: a single point is below min_cluster_size, so it is noise.
-  EXPECT_EQ(makeInstanceBackend(paramsFor("hdbscan"))->cluster(fg), std::vector<std::uint32_t>{0});
+  EXPECT_EQ(backendFor(paramsFor("hdbscan"))->cluster(fg), std::vector<std::uint32_t>{0});
 }
 
 TEST(InstanceBackends, HdbscanLeavesIsolatedPointsAsNoise) {
   ForegroundPoints fg = blobs(6, 2, 50);
   fg.push(100, 100, 0, 0, 0, 1);
   fg.push(-100, 40, 0, 0, 0, 1);
-  const auto ids = makeInstanceBackend(paramsFor("hdbscan"))->cluster(fg);
+  const auto ids = backendFor(paramsFor("hdbscan"))->cluster(fg);
   std::vector<std::uint32_t> want = expectedBlobs(2, 50);
   want.push_back(0);
   want.push_back(0);
@@ -140,9 +164,9 @@ TEST(InstanceBackends, BfsRadiusDecidesTheLinks) {
   // Cells at x = 0.25, 1.25, 2.75 (cell size 0.5): gaps 1.0 and 1.5.
   ForegroundPoints fg;
   for (float x : {0.25f, 1.25f, 2.75f}) fg.push(x, 0.25f, x, 0, 0, 1);
-  EXPECT_EQ(BfsBackend(0.5f, 0.9f).cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3}));
-  EXPECT_EQ(BfsBackend(0.5f, 1.0f).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2}));
-  EXPECT_EQ(BfsBackend(0.5f, 1.5f).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 1}));
+  EXPECT_EQ(BfsBackend(bfsParams(0.9f)).cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3}));
+  EXPECT_EQ(BfsBackend(bfsParams(1.0f)).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2}));
+  EXPECT_EQ(BfsBackend(bfsParams(1.5f)).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 1}));
 }
 
 TEST(InstanceBackends, BfsRadiusByClassUsesTheSmallerRadiusOfTwoCells) {
@@ -150,12 +174,12 @@ TEST(InstanceBackends, BfsRadiusByClassUsesTheSmallerRadiusOfTwoCells) {
   ForegroundPoints fg;
   for (float x : {0.25f, 1.25f}) fg.push(x, 0.25f, x, 0, 0, 1);
   for (float x : {2.25f, 2.75f}) fg.push(x, 0.25f, x, 0, 0, 2);
-  EXPECT_EQ(BfsBackend(0.5f, 1.0f).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 1, 1}));
+  EXPECT_EQ(BfsBackend(bfsParams(1.0f)).cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 1, 1}));
   // Class 2 at 0.6 m: its cells stay linked to each other (0.5 apart) but not to class 1.
-  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{2, 0.6f}}).cluster(fg, {}),
+  EXPECT_EQ(BfsBackend(bfsParams(1.0f, {{2, 0.6f}})).cluster(fg, {}),
             (std::vector<std::uint32_t>{1, 1, 2, 2}));
   // Class 1 at 0.6 m and class 2 at the default: both gaps of 1.0 m now exceed a radius.
-  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{1, 0.6f}}).cluster(fg, {}),
+  EXPECT_EQ(BfsBackend(bfsParams(1.0f, {{1, 0.6f}})).cluster(fg, {}),
             (std::vector<std::uint32_t>{1, 2, 3, 3}));
   // The same through makeInstanceBackend, for SMAC with attention on the cell alone (K 1,
   // a dominant "C" logit: the attended positions are the cell means, as for BFS).
@@ -164,14 +188,14 @@ TEST(InstanceBackends, BfsRadiusByClassUsesTheSmallerRadiusOfTwoCells) {
     for (std::size_t c = 0; c < n; ++c) l[c * 5 + 4] = 40.0f;
     return l;
   };
-  InstanceParams p;
-  p.sma_kernel = 1;
+  InstanceParams p = paramsFor("smac");
+  p.sma.kernel_size = 1;
   p.bfs_radius = 1.0f;
-  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, centre_only), (std::vector<std::uint32_t>{1, 1, 1, 1}));
-  p.bfs_radius_by_class = {{2, 0.6f}};
-  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, centre_only), (std::vector<std::uint32_t>{1, 1, 2, 2}));
-  p.bfs_radius_by_class = {{2, -1.0f}};
-  EXPECT_THROW(makeInstanceBackend(p), Error);
+  EXPECT_EQ(backendFor(p)->cluster(fg, centre_only), (std::vector<std::uint32_t>{1, 1, 1, 1}));
+  p.bfs_radius_by_class = {{"bicycle", 0.6f}};
+  EXPECT_EQ(backendFor(p)->cluster(fg, centre_only), (std::vector<std::uint32_t>{1, 1, 2, 2}));
+  p.bfs_radius_by_class = {{"bicycle", -1.0f}};
+  EXPECT_THROW(backendFor(p), Error);
 }
 
 TEST(InstanceBackends, SmaKernelByClassLeavesAClassOutOfTheAttention) {
@@ -183,19 +207,29 @@ TEST(InstanceBackends, SmaKernelByClassLeavesAClassOutOfTheAttention) {
   ForegroundPoints fg;
   for (float x : {0.25f, 1.25f}) fg.push(x, 0.25f, x, 0, 0, 2);
   for (float x : {10.25f, 11.25f}) fg.push(x, 0.25f, x, 0, 0, 1);
-  InstanceParams p;
+  InstanceParams p = paramsFor("smac");
   p.bfs_radius = 0.75f;
-  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2, 2}));
-  p.sma_kernel_by_class = {{2, 0}};
-  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3, 3}));
-  p.sma_kernel_by_class = {{2, 1}};
-  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3, 3}));
-  p.sma_kernel_by_class = {{1, 0}};
-  EXPECT_EQ(makeInstanceBackend(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2, 3}));
-  p.sma_kernel_by_class = {{2, -1}};
-  EXPECT_THROW(makeInstanceBackend(p), Error);
-  p.sma_kernel_by_class = {{2, InstanceParams::kMaxSmaKernel + 1}};
-  EXPECT_THROW(makeInstanceBackend(p), Error);
+  EXPECT_EQ(backendFor(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2, 2}));
+  p.sma_kernel_by_class = {{"bicycle", 0}};
+  EXPECT_EQ(backendFor(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3, 3}));
+  p.sma_kernel_by_class = {{"bicycle", 1}};
+  EXPECT_EQ(backendFor(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 2, 3, 3}));
+  p.sma_kernel_by_class = {{"car", 0}};
+  EXPECT_EQ(backendFor(p)->cluster(fg, {}), (std::vector<std::uint32_t>{1, 1, 2, 3}));
+  p.sma_kernel_by_class = {{"bicycle", -1}};
+  EXPECT_THROW(backendFor(p), Error);
+  p.sma_kernel_by_class = {{"bicycle", kMaxSmaKernel + 1}};
+  EXPECT_THROW(backendFor(p), Error);
+  // A class the table does not have, or one that is not a thing, is refused by name,
+  // whichever backend runs.
+  for (const char* backend : {"smac", "hdbscan"}) {
+    p = paramsFor(backend);
+    p.sma_kernel_by_class = {{"bicycles", 0}};
+    EXPECT_THROW(backendFor(p), Error) << backend;
+    p = paramsFor(backend);
+    p.bfs_radius_by_class = {{"road", 1.0f}};
+    EXPECT_THROW(backendFor(p), Error) << backend;
+  }
 }
 
 TEST(InstanceBackends, CellRadiusFollowsTheMajorityClassOfItsPoints) {
@@ -206,9 +240,9 @@ TEST(InstanceBackends, CellRadiusFollowsTheMajorityClassOfItsPoints) {
   fg.push(1.2f, 0.25f, 0, 0, 0, 1);
   fg.push(1.25f, 0.25f, 0, 0, 0, 2);
   fg.push(1.3f, 0.25f, 0, 0, 0, 2);
-  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{1, 0.6f}}).cluster(fg, {}),
+  EXPECT_EQ(BfsBackend(bfsParams(1.0f, {{1, 0.6f}})).cluster(fg, {}),
             (std::vector<std::uint32_t>{1, 1, 1, 1}));
-  EXPECT_EQ(BfsBackend(0.5f, 1.0f, InstanceParams::kDefaultMaxBevCells, {{2, 0.6f}}).cluster(fg, {}),
+  EXPECT_EQ(BfsBackend(bfsParams(1.0f, {{2, 0.6f}})).cluster(fg, {}),
             (std::vector<std::uint32_t>{1, 2, 2, 2}));
   // The SMA kernel of a cell follows the same majority (cells in (y, x) order: x 0.25, then 1.25).
   const BevGrid grid(fg.shifted_xy, 0.5f);
@@ -223,9 +257,9 @@ TEST(InstanceBackends, SmaPullsAStragglerIntoItsObject) {
   // weights) moves every cell towards the mean of its windows, which closes the gap.
   ForegroundPoints fg;
   for (float x : {0.25f, 0.75f, 1.25f, 1.75f, 2.25f, 2.75f, 3.75f}) fg.push(x, 0.25f, x, 0, 0, 1);
-  const auto bfs = BfsBackend(0.5f, 0.75f).cluster(fg, {});
+  const auto bfs = BfsBackend(bfsParams(0.75f)).cluster(fg, {});
   EXPECT_EQ(bfs.back(), 2u);
-  const auto smac = SmacBackend(0.5f, 7, 0.75f).cluster(fg, {});
+  const auto smac = SmacBackend(smacParams(7)).cluster(fg, {});
   EXPECT_EQ(smac, std::vector<std::uint32_t>(7, 1));
   // Attention that trusts only the cell itself (the centre window of K = 1 is the cell):
   // logits are passed through and a dominant "C" logit with K = 1 reproduces BFS.
@@ -234,7 +268,7 @@ TEST(InstanceBackends, SmaPullsAStragglerIntoItsObject) {
     for (std::size_t c = 0; c < n; ++c) l[c * 5 + 4] = 40.0f;
     return l;
   };
-  EXPECT_EQ(SmacBackend(0.5f, 1, 0.75f).cluster(fg, centre_only), bfs);
+  EXPECT_EQ(SmacBackend(smacParams(1)).cluster(fg, centre_only), bfs);
 }
 
 TEST(InstanceBackends, SmacPassesMeanCellFeaturesToAttention) {
@@ -251,7 +285,7 @@ TEST(InstanceBackends, SmacPassesMeanCellFeaturesToAttention) {
     seen_n = n;
     return std::vector<float>(n * 5, 0.0f);
   };
-  EXPECT_EQ(SmacBackend(0.5f, 7, 0.75f).cluster(fg, spy), (std::vector<std::uint32_t>{1, 1, 2}));
+  EXPECT_EQ(SmacBackend(smacParams(7)).cluster(fg, spy), (std::vector<std::uint32_t>{1, 1, 2}));
   EXPECT_EQ(seen_n, 2u);
   EXPECT_EQ(seen, (std::vector<float>{2, 4, 10, 10}));
 }

@@ -208,8 +208,8 @@ TEST(PanopticParams, YamlOverridesAndRejectsUnknownKeys) {
       "hdbscan: {min_cluster_size: 12, min_samples: 4}\nmeanshift: {bandwidth: 1.2}\n",
       "test.yaml");
   EXPECT_EQ(p.instance.backend, "hdbscan");
-  EXPECT_FLOAT_EQ(p.instance.cell_size, 0.3f);
-  EXPECT_EQ(p.instance.sma_kernel, 3);
+  EXPECT_FLOAT_EQ(static_cast<float>(p.instance.sma.cell_size), 0.3f);
+  EXPECT_EQ(p.instance.sma.kernel_size, 3);
   EXPECT_FLOAT_EQ(p.instance.bfs_radius, 1.5f);
   EXPECT_EQ(p.min_points_per_instance, 20u);
   EXPECT_FALSE(p.use_knn);
@@ -241,17 +241,17 @@ TEST(PanopticParams, YamlOverridesAndRejectsUnknownKeys) {
 TEST(PanopticParams, BfsRadiusByClassFromYamlResolvedByName) {
   const PanopticParams p =
       PanopticParams::parse("bfs_radius: 0.8\nbfs_radius_by_class: {car: 1.25, person: 0.5}\n", "radii.yaml");
-  EXPECT_EQ(p.bfs_radius_by_class, (std::map<std::string, float>{{"car", 1.25f}, {"person", 0.5f}}));
+  EXPECT_EQ(p.instance.bfs_radius_by_class, (std::map<std::string, float>{{"car", 1.25f}, {"person", 0.5f}}));
   const ClassConfig classes = ClassConfig::loadDefault();
-  const InstanceParams ip = resolveInstanceParams(p, classes);
-  EXPECT_FLOAT_EQ(ip.bfs_radius, 0.8f);
-  EXPECT_EQ(ip.bfs_radius_by_class, (std::map<int, float>{{1, 1.25f}, {6, 0.5f}}));  // car 1, person 6
+  const SmacParams smac = resolveSmacParams(p.instance, classes);
+  EXPECT_FLOAT_EQ(smac.bfs.radius, 0.8f);
+  EXPECT_EQ(smac.bfs.radius_by_class, (std::map<int, float>{{1, 1.25f}, {6, 0.5f}}));  // car 1, person 6
   // A stuff class or an unknown name is an error that names it and lists the thing classes.
   for (const char* bad : {"road", "bus"}) {
     PanopticParams q;
-    q.bfs_radius_by_class = {{bad, 1.0f}};
+    q.instance.bfs_radius_by_class = {{bad, 1.0f}};
     try {
-      resolveInstanceParams(q, classes);
+      resolveSmacParams(q.instance, classes);
       FAIL() << bad;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos) << e.what();
@@ -259,10 +259,10 @@ TEST(PanopticParams, BfsRadiusByClassFromYamlResolvedByName) {
     }
   }
   // bfs_radius alone: that radius for every class; with the map: both.
-  EXPECT_TRUE(PanopticParams::parse("bfs_radius: 0.9\n", "t.yaml").bfs_radius_by_class.empty());
-  EXPECT_EQ(PanopticParams::parse("cell_size: 0.4\n", "t.yaml").bfs_radius_by_class,
-            PanopticParams::defaultBfsRadiusByClass());
-  EXPECT_TRUE(PanopticParams::parse("bfs_radius_by_class: {}\n", "t.yaml").bfs_radius_by_class.empty());
+  EXPECT_TRUE(PanopticParams::parse("bfs_radius: 0.9\n", "t.yaml").instance.bfs_radius_by_class.empty());
+  EXPECT_EQ(PanopticParams::parse("cell_size: 0.4\n", "t.yaml").instance.bfs_radius_by_class,
+            InstanceParams::defaultBfsRadiusByClass());
+  EXPECT_TRUE(PanopticParams::parse("bfs_radius_by_class: {}\n", "t.yaml").instance.bfs_radius_by_class.empty());
   EXPECT_THROW(PanopticParams::parse("bfs_radius_by_class: {car: far}\n", "t.yaml"), Error);
   EXPECT_THROW(PanopticParams::parse("bfs_radius_by_class: 1.0\n", "t.yaml"), Error);
 }
@@ -270,28 +270,28 @@ TEST(PanopticParams, BfsRadiusByClassFromYamlResolvedByName) {
 TEST(PanopticParams, SmaKernelByClassFromYamlResolvedByName) {
   const PanopticParams p =
       PanopticParams::parse("sma_kernel: 5\nsma_kernel_by_class: {bicycle: 0, truck: 9}\n", "k.yaml");
-  EXPECT_EQ(p.sma_kernel_by_class, (std::map<std::string, int>{{"bicycle", 0}, {"truck", 9}}));
+  EXPECT_EQ(p.instance.sma_kernel_by_class, (std::map<std::string, int>{{"bicycle", 0}, {"truck", 9}}));
   const ClassConfig classes = ClassConfig::loadDefault();
-  const InstanceParams ip = resolveInstanceParams(p, classes);
-  EXPECT_EQ(ip.sma_kernel, 5);
-  EXPECT_EQ(ip.sma_kernel_by_class, (std::map<int, int>{{2, 0}, {4, 9}}));  // bicycle 2, truck 4
+  const SmacParams smac = resolveSmacParams(p.instance, classes);
+  EXPECT_EQ(smac.kernel_size, 5);
+  EXPECT_EQ(smac.kernel_by_class, (std::map<int, int>{{2, 0}, {4, 9}}));  // bicycle 2, truck 4
   // The default leaves bicycles out of SMA; resolved through the default class table.
-  EXPECT_EQ(PanopticParams().sma_kernel_by_class, (std::map<std::string, int>{{"bicycle", 0}}));
-  EXPECT_EQ(resolveInstanceParams(PanopticParams(), classes).sma_kernel_by_class, (std::map<int, int>{{2, 0}}));
+  EXPECT_EQ(PanopticParams().instance.sma_kernel_by_class, (std::map<std::string, int>{{"bicycle", 0}}));
+  EXPECT_EQ(resolveSmacParams(InstanceParams(), classes).kernel_by_class, (std::map<int, int>{{2, 0}}));
   // A stuff class is an error naming the key and the class.
   PanopticParams q;
-  q.sma_kernel_by_class = {{"road", 0}};
+  q.instance.sma_kernel_by_class = {{"road", 0}};
   try {
-    resolveInstanceParams(q, classes);
+    resolveSmacParams(q.instance, classes);
     FAIL() << "road";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sma_kernel_by_class: 'road'"), std::string::npos) << e.what();
   }
   // sma_kernel alone: that K for every class; other keys keep the default map.
-  EXPECT_TRUE(PanopticParams::parse("sma_kernel: 7\n", "t.yaml").sma_kernel_by_class.empty());
-  EXPECT_EQ(PanopticParams::parse("bfs_radius: 0.9\n", "t.yaml").sma_kernel_by_class,
-            PanopticParams::defaultSmaKernelByClass());
-  EXPECT_TRUE(PanopticParams::parse("sma_kernel_by_class: {}\n", "t.yaml").sma_kernel_by_class.empty());
+  EXPECT_TRUE(PanopticParams::parse("sma_kernel: 7\n", "t.yaml").instance.sma_kernel_by_class.empty());
+  EXPECT_EQ(PanopticParams::parse("bfs_radius: 0.9\n", "t.yaml").instance.sma_kernel_by_class,
+            InstanceParams::defaultSmaKernelByClass());
+  EXPECT_TRUE(PanopticParams::parse("sma_kernel_by_class: {}\n", "t.yaml").instance.sma_kernel_by_class.empty());
   EXPECT_THROW(PanopticParams::parse("sma_kernel_by_class: {car: wide}\n", "t.yaml"), Error);
   EXPECT_THROW(PanopticParams::parse("sma_kernel_by_class: 3\n", "t.yaml"), Error);
 }

@@ -54,7 +54,7 @@ TEST(ParserRegressions, PanopticParamsRefuseBadKeysWithAnErrorNamingTheFile) {
   const ClassConfig classes = ClassConfig::loadDefault();
   const int refused = checkRegressions("fuzz_panoptic_params", [&](const std::string& path) {
     const PanopticParams p = PanopticParams::load(path);
-    EXPECT_EQ(makeInstanceBackend(resolveInstanceParams(p, classes))->cluster(scene).size(), scene.size());
+    EXPECT_EQ(makeInstanceBackend(p.instance, classes)->cluster(scene).size(), scene.size());
   });
   EXPECT_GE(refused, 14);
 }

@@ -85,6 +85,39 @@ TEST(Sma, CentresMatchBruteForceOnRandomGrids) {
     }
 }
 
+TEST(SmaWindowSpec, OffsetsFillTheirBoxesAndFollowThePaper) {
+  const BevCellCoord origin;
+  for (int k : {1, 2, 3, 7}) {
+    for (int d = 0; d < kSmaDirections; ++d) {
+      const SmaWindowBox box = smaWindowBox(d, k);
+      const std::vector<SmaOffset> offsets = smaWindowOffsets(d, k);
+      ASSERT_EQ(offsets.size(), static_cast<std::size_t>((box.dx_max - box.dx_min + 1) * (box.dy_max - box.dy_min + 1)))
+          << "direction " << d << " K " << k;
+      EXPECT_EQ(offsets.front(), (SmaOffset{d == kSmaCentre ? box.dx_min : 0, d == kSmaCentre ? box.dy_min : 0}));
+      std::set<std::pair<int, int>> seen;
+      for (const SmaOffset& o : offsets) {
+        EXPECT_TRUE(inWindow(origin, BevCellCoord{o.dx, o.dy}, d, k)) << "direction " << d << " K " << k;
+        EXPECT_GE(o.dx, box.dx_min);
+        EXPECT_LE(o.dx, box.dx_max);
+        EXPECT_GE(o.dy, box.dy_min);
+        EXPECT_LE(o.dy, box.dy_max);
+        seen.insert({o.dx, o.dy});
+      }
+      EXPECT_EQ(seen.size(), offsets.size());  // no offset twice
+      EXPECT_EQ(seen.count({0, 0}), 1u);       // the cell itself is in every window
+    }
+    // The arms run from the cell outward, K + 1 cells each; C is the (K/2)-square.
+    EXPECT_EQ(smaWindowOffsets(kSmaWest, k).back(), (SmaOffset{0, -k}));
+    EXPECT_EQ(smaWindowOffsets(kSmaEast, k).back(), (SmaOffset{0, k}));
+    EXPECT_EQ(smaWindowOffsets(kSmaNorth, k).back(), (SmaOffset{-k, 0}));
+    EXPECT_EQ(smaWindowOffsets(kSmaSouth, k).back(), (SmaOffset{k, 0}));
+    EXPECT_EQ(smaWindowOffsets(kSmaWest, k).size(), static_cast<std::size_t>(k + 1));
+    EXPECT_EQ(smaWindowOffsets(kSmaCentre, k).size(), static_cast<std::size_t>((k / 2 * 2 + 1) * (k / 2 * 2 + 1)));
+  }
+  EXPECT_THROW(smaWindowBox(kSmaWest, 0), Error);
+  EXPECT_THROW(smaWindowBox(kSmaDirections, 7), Error);
+}
+
 TEST(Sma, WindowsMatchBruteForce) {
   const BevGrid g = randomGrid(11, 300, 4.0f);
   const int k = 7;
@@ -133,8 +166,8 @@ TEST(Sma, KernelPerCellTakesEachCellFromItsOwnKernel) {
   std::vector<int> kernels(n);
   for (std::size_t c = 0; c < n; ++c) kernels[c] = std::vector<int>{0, 3, 7}[c % 3];
   const std::vector<float> mixed = sparseMultiDirectionalAttention(g, logits, kernels);
-  const std::vector<float> k3 = sparseMultiDirectionalAttention(g, logits, SmaParams{3});
-  const std::vector<float> k7 = sparseMultiDirectionalAttention(g, logits, SmaParams{7});
+  const std::vector<float> k3 = sparseMultiDirectionalAttention(g, logits, SmaParams{3, 0.5});
+  const std::vector<float> k7 = sparseMultiDirectionalAttention(g, logits, SmaParams{7, 0.5});
   ASSERT_EQ(mixed.size(), 2 * n);
   std::size_t moved = 0;
   for (std::size_t c = 0; c < n; ++c)

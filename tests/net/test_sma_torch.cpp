@@ -13,6 +13,7 @@
 #include "pcl_smac/net/sma_torch.h"
 
 using namespace pcl_smac::net;
+using pcl_smac::SmaParams;
 
 namespace {
 torch::Tensor randomPoints(int n, unsigned seed, float extent) {
@@ -24,20 +25,9 @@ torch::Tensor randomPoints(int n, unsigned seed, float extent) {
 }
 }  // namespace
 
-TEST(SmaTorch, WindowsFollowThePaper) {
-  const auto w = smaWindows(7);
-  ASSERT_EQ(w.size(), 5u);
-  for (int d = 0; d < 4; ++d) EXPECT_EQ(w[d].size(), 8u);  // i = 0..K
-  EXPECT_EQ(w[4].size(), 49u);
-  EXPECT_EQ(w[0].back(), std::make_pair(0, -7));  // W
-  EXPECT_EQ(w[1].back(), std::make_pair(0, 7));   // E
-  EXPECT_EQ(w[2].back(), std::make_pair(-7, 0));  // N
-  EXPECT_EQ(w[3].back(), std::make_pair(7, 0));   // S
-}
-
 namespace {
 // Window membership straight from the paper's definitions (eq. 4), independent of
-// smaWindows: W / E walk the second cell index down / up by 0..K, N / S the first one,
+// sma_windows.h: W / E walk the second cell index down / up by 0..K, N / S the first one,
 // C is the (K/2)-square around the cell.
 bool inWindow(int d, int dix, int diy, int K) {
   switch (d) {
@@ -54,7 +44,7 @@ TEST(SmaTorch, HandComputedTinyGrid) {
   // Cell 0.5 m, K = 3. Cells: A (0,0) with two points (mean (0.2, 0.2)); B (0,2) one point
   // (0.2, 1.2); C (3,0) one point (1.6, 0.2).
   const auto pts = torch::tensor({0.1f, 0.1f, 0.3f, 0.3f, 0.2f, 1.2f, 1.6f, 0.2f}).reshape({4, 2});
-  const BevCells cells = buildBevCells(pts, std::vector<int32_t>(4, 0), SmaParams{0.5, 3});
+  const BevCells cells = buildBevCells(pts, std::vector<int32_t>(4, 0), SmaParams{3, 0.5});
   ASSERT_EQ(cells.count, 3);
   EXPECT_EQ(cells.point_cell[0], cells.point_cell[1]);
   const int64_t a = cells.point_cell[0], b = cells.point_cell[2], c = cells.point_cell[3];
@@ -83,7 +73,7 @@ TEST(SmaTorch, HandComputedTinyGrid) {
 }
 
 TEST(SmaTorch, CentresMatchBruteForce) {
-  const SmaParams params{0.5, 3};
+  const SmaParams params{3, 0.5};
   const auto pts = randomPoints(60, 3, 2.0f);
   const std::vector<int32_t> batch(60, 0);
   const BevCells cells = buildBevCells(pts, batch, params);
@@ -114,7 +104,7 @@ TEST(SmaTorch, CentresMatchBruteForce) {
       double sx = 0, sy = 0;
       int n = 0;
       for (const auto& [key, e] : bf) {
-        if (!inWindow(d, key.first - cells.cell_ix[c], key.second - cells.cell_iy[c], params.kernel)) continue;
+        if (!inWindow(d, key.first - cells.cell_ix[c], key.second - cells.cell_iy[c], params.kernel_size)) continue;
         sx += e.first[0] / e.second;
         sy += e.first[1] / e.second;
         ++n;
@@ -132,7 +122,7 @@ TEST(SmaTorch, CentresMatchBruteForce) {
 }
 
 TEST(SmaTorch, AgreesWithCoreSma) {
-  const SmaParams params{0.5, 7};
+  const SmaParams params{7, 0.5};
   const auto pts = randomPoints(400, 11, 6.0f);
   const BevCells cells = buildBevCells(pts, std::vector<int32_t>(400, 0), params);
   const auto mean = cellMean(pts, cells);

@@ -34,7 +34,7 @@ pcl_smac::PanopticResults score(pcl::SMACPanopticSegmentation<pcl::PointXYZI>& s
 
 // Stored from `smac_segment data/samples/sim_hdl64.bin OUT.pcd --labels data/samples/sim_hdl64.label --oracle`
 // (default parameters: SMAC, cell 0.5 m, K 7 but 0 for bicycles, the per-class BFS radii of
-// PanopticParams::defaultBfsRadiusByClass, KNN vote over every point; with the KNN vote for the
+// InstanceParams::defaultBfsRadiusByClass, KNN vote over every point; with the KNN vote for the
 // lost points only it was PQ 0.640791, PQ-things 0.356989, mIoU 0.664029: under ground-truth
 // semantics the pixel winners' labels are exact and the vote can only blur them; with one
 // radius of 0.75 m for every class and the lost-points vote, PQ 0.623827, PQ-things 0.316699).

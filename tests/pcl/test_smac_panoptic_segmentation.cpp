@@ -44,7 +44,7 @@ TEST(SMACPanopticSegmentation, DefaultsAreThePapers) {
   EXPECT_EQ(seg.getKernelSize(), 7);
   EXPECT_FLOAT_EQ(seg.getBfsRadius(), 0.75f);
   // Not the paper's (it gives no radius): one per thing class, chosen on validation scans.
-  EXPECT_EQ(seg.getBfsRadiusByClass(), pcl_smac::PanopticParams::defaultBfsRadiusByClass());
+  EXPECT_EQ(seg.getBfsRadiusByClass(), pcl_smac::InstanceParams::defaultBfsRadiusByClass());
   EXPECT_EQ(seg.getBfsRadiusByClass().size(), 8u);
   EXPECT_FLOAT_EQ(seg.getBfsRadiusByClass().at("person"), 0.3f);
   // Not the paper's either: bicycles keep their cell means (no SMA), chosen on validation scans.

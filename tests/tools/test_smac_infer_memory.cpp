@@ -21,7 +21,7 @@ using pcl_smac_test::ScratchDir;
 namespace {
 
 const std::string kTrain = pcl_smac_test::toolPath("smac_train");
-const std::string kInfer = pcl_smac_test::toolPath("smac_infer", true);
+const std::string kInfer = pcl_smac_test::toolPath("smac_infer");
 
 void writeDataset(const std::string& root, int scans) {
   fs::create_directories(root + "/sequences/08/velodyne");

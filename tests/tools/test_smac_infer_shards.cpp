@@ -20,7 +20,7 @@ using pcl_smac_test::ScratchDir;
 
 namespace {
 
-const std::string kInfer = pcl_smac_test::toolPath("smac_infer", true);
+const std::string kInfer = pcl_smac_test::toolPath("smac_infer");
 const std::string kSimulate = pcl_smac_test::toolPath("smac_simulate");
 
 /// Relative path -> bytes of every file under `root`.

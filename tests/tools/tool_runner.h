@@ -20,10 +20,8 @@ inline std::string shellQuote(const std::string& s) {
   return q + "'";
 }
 
-/// The build tree's path of a tool (tools/) or, with `example`, of an example program.
-inline std::string toolPath(const std::string& name, bool example = false) {
-  return std::string(PCL_SMAC_TOOLS_DIR) + (example ? "/../examples/" : "/") + name;
-}
+/// The build tree's path of a tool (tools/).
+inline std::string toolPath(const std::string& name) { return std::string(PCL_SMAC_TOOLS_DIR) + "/" + name; }
 
 /// Runs PCL_SMAC_TOOLS_DIR/<tool> (or an absolute path) with `args`; `prefix` is put in
 /// front of the command (e.g. "ulimit -f 10;").

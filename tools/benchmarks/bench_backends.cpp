@@ -12,7 +12,7 @@
 // per semantics source and shared by the five backends, so the network runs once per scan.
 // "smac" and "bfs" use one BFS radius (0.75 m) for every class and "smac" one SMA kernel (7),
 // as the paper; "smac+radii" and "bfs+radii" the pipeline's per-class radii
-// (PanopticParams::defaultBfsRadiusByClass) and, for smac, its per-class SMA kernels
+// (InstanceParams::defaultBfsRadiusByClass) and, for smac, its per-class SMA kernels
 // (defaultSmaKernelByClass): the pipeline's defaults.
 // One benchmark iteration = one scan; --scans=N (default 100).
 // After the runs a markdown table gives the median wall and thread-CPU time per scan, the
@@ -134,7 +134,7 @@ void BM_ToPoints(benchmark::State& state) {
   const RangeImage image = RangeProjection(SensorParams::hdl64()).project(scan.cloud);
   const PixelPrediction pred = semanticsFor("gt", scan, 0)->predict(image);
   const Foreground fg = selectForeground(image, pred, classes());
-  const auto pixel_instance = instancesToPixels(image, fg, clusterForeground(SmacBackend(0.5f, 7, 0.75f), fg.points, {}, false));
+  const auto pixel_instance = instancesToPixels(image, fg, clusterForeground(SmacBackend(SmacParams()), fg.points, {}, false));
   const int mode = static_cast<int>(state.range(0));
   for (auto _ : state)
     benchmark::DoNotOptimize(labelPoints(image, scan.cloud, pred.semantic, pixel_instance, mode > 0, KnnParams(), mode == 1));
@@ -161,8 +161,8 @@ void BM_Instances(benchmark::State& state, const std::string& backend_name, cons
   const bool per_class_radii =
       backend_name.size() > suffix.size() && backend_name.compare(backend_name.size() - suffix.size(), suffix.size(), suffix) == 0;
   params.instance.backend = per_class_radii ? backend_name.substr(0, backend_name.size() - suffix.size()) : backend_name;
-  if (!per_class_radii) params.bfs_radius_by_class.clear(), params.sma_kernel_by_class.clear();
-  const std::unique_ptr<InstanceBackend> backend = makeInstanceBackend(resolveInstanceParams(params, classes()));
+  if (!per_class_radii) params.instance.bfs_radius_by_class.clear(), params.instance.sma_kernel_by_class.clear();
+  const std::unique_ptr<InstanceBackend> backend = makeInstanceBackend(params.instance, classes());
   const RangeProjection projection(SensorParams::hdl64());
   PanopticEvaluator eval(classes());
   Row& row = g_rows[{mode, backend_name}];
@@ -219,7 +219,7 @@ void BM_Instances(benchmark::State& state, const std::string& backend_name, cons
 // the default pipeline on the same scans, ground-truth semantics.
 void BM_PostNetwork(benchmark::State& state) {
   const PanopticParams params;
-  const auto backend = makeInstanceBackend(resolveInstanceParams(params, classes()));
+  const auto backend = makeInstanceBackend(params.instance, classes());
   const RangeProjection projection(SensorParams::hdl64());
   std::vector<double> foreground_ms, cluster_ms, label_ms, vote_ms;
   std::size_t i = 0;

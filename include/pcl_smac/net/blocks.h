@@ -3,7 +3,7 @@
 /// Building blocks of SmacNet (paper section III-A): convolution + BatchNorm + ReLU, the
 /// CLSA convolution and block, the Cross block, the residual bottleneck and a decoder
 /// up-sampling stage. Every block keeps its tensors in channels_last memory format
-/// (oneDNN runs ~15x faster that way on CPU).
+/// (oneDNN's CPU convolutions are much faster that way; docs/network.md).
 
 #include <utility>
 #include <vector>
@@ -125,7 +125,7 @@ class BottleneckImpl : public torch::nn::Module {
 TORCH_MODULE(Bottleneck);
 
 /// Decoder stage: bilinear up-sampling to the skip's size, concatenation with the skip,
-/// one 3x3 convolution (one, not two: at full resolution each costs ~20 ms on 2 cores).
+/// one 3x3 convolution (one, not two: at full resolution each is dear; docs/network.md).
 class UpBlockImpl : public torch::nn::Module {
  public:
   UpBlockImpl(int in, int skip, int out);

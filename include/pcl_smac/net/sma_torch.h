@@ -1,30 +1,22 @@
 #pragma once
 /// \file sma_torch.h
 /// Differentiable Sparse Multi-directional Attention (paper eq. 4-5) for training, and its
-/// non-differentiable bookkeeping (BEV cells, neighbour lists) shared with inference.
+/// non-differentiable bookkeeping (BEV cells, neighbour lists).
 ///
-/// Cells: cell = floor(xy / cell_size) of the shifted positions (as the core BEV grid
+/// Cells: cell = floor(xy / cell_size) of the shifted positions (as the core BevGrid
 /// does). C_bev of a cell is the mean shifted position of its points, H_f the mean of
-/// their features. Directions, as offsets (dix, diy) on the cell indices (ix along x,
-/// iy along y), k = 0..K: W (0, -k), E (0, +k), N (-k, 0), S (+k, 0); C: the square
-/// |dix|, |diy| <= K/2. Each centre of mass averages the occupied cells of its window
-/// (the cell itself is always among them).
+/// their features. The windows, directions and parameters are the core's
+/// (core/bev/sma_windows.h), so inference sees the neighbourhoods training saw. Each centre
+/// of mass averages the occupied cells of its window (the cell itself is always among them).
 
 #include <cstdint>
 #include <vector>
 
 #include <torch/torch.h>
 
+#include "pcl_smac/core/bev/sma_windows.h"
+
 namespace pcl_smac::net {
-
-/// SMA parameters (paper: 0.5 m cells, K = 7).
-struct SmaParams {
-  double cell_size = 0.5;
-  int kernel = 7;
-};
-
-/// The five direction windows as (dix, diy) offsets, in the order W, E, N, S, C.
-std::vector<std::vector<std::pair<int, int>>> smaWindows(int kernel);
 
 /// Occupied BEV cells of a set of points, grouped per scan of a batch.
 struct BevCells {
@@ -32,8 +24,8 @@ struct BevCells {
   std::vector<int64_t> point_cell;   ///< per input point: its cell
   std::vector<int32_t> cell_batch;   ///< per cell: batch item
   std::vector<int32_t> cell_ix, cell_iy;  ///< per cell: integer indices
-  torch::Tensor neighbours;          ///< n x 5 x L int64, padded with n (a zero row)
-  torch::Tensor neighbour_mask;      ///< n x 5 x L float (1 = occupied neighbour)
+  torch::Tensor neighbours;          ///< n x kSmaDirections x L int64, padded with n (a zero row)
+  torch::Tensor neighbour_mask;      ///< n x kSmaDirections x L float (1 = occupied neighbour)
 };
 
 /// Builds cells and neighbour lists from positions (M x 2, metres, used without

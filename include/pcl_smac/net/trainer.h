@@ -35,8 +35,8 @@ struct TrainOptions {
   SmaParams sma;
   AugmentParams augment;
   double bfs_radius = 0.75;       ///< BFS radius of the core pipeline used for validation
-  /// Per-class BFS radii of the validation pipeline (PanopticParams::bfs_radius_by_class).
-  std::map<std::string, float> bfs_radius_by_class = PanopticParams::defaultBfsRadiusByClass();
+  /// Per-class BFS radii of the validation pipeline (InstanceParams::bfs_radius_by_class).
+  std::map<std::string, float> bfs_radius_by_class = InstanceParams::defaultBfsRadiusByClass();
   int steps = 4000;
   int batch = 2;
   int crop_width = 512;          ///< random column crops (0 = full width)

@@ -11,17 +11,12 @@
 namespace pcl_smac {
 namespace {
 
-void checkKernel(int k) {
-  if (k < 1) throw Error("SMA: kernel size must be >= 1, got " + std::to_string(k));
-}
-
 // Cells are stored in ascending (y, x) order (rows contiguous). This also keeps a
 // column order (ascending (x, y)) and the row / column segments, so that every window is
 // a contiguous range of one of the two orders, found by binary search.
 struct WindowIndex {
   const BevGrid& grid;
   std::vector<std::uint32_t> col_order;   // cells by (x, y)
-  std::vector<std::uint32_t> col_rank;    // position of a cell in col_order
   std::vector<std::size_t> row_begin, row_end;  // per cell: its row segment (row order)
   std::vector<std::size_t> col_begin, col_end;  // per cell: its column segment (column order)
   std::vector<std::int32_t> row_y;        // distinct y of the rows
@@ -35,8 +30,6 @@ struct WindowIndex {
       const auto &ca = g.coord(a), &cb = g.coord(b);
       return ca.x != cb.x ? ca.x < cb.x : ca.y < cb.y;
     });
-    col_rank.resize(n);
-    for (std::size_t r = 0; r < n; ++r) col_rank[col_order[r]] = static_cast<std::uint32_t>(r);
     row_begin.resize(n);
     row_end.resize(n);
     for (std::size_t s = 0; s < n;) {
@@ -82,46 +75,44 @@ struct WindowIndex {
   }
 
   // Calls row_range(b, e) for each row-order range and col_range(b, e) for each
-  // column-order range that make up window d of cell c.
+  // column-order range that make up the window `box` (sma_windows.h) of cell c: a window
+  // one column wide is one range of the column order, one a row high one range of the row
+  // order, any other one range of the row order per row it spans.
   template <typename RowFn, typename ColFn>
-  void window(std::size_t c, int d, int k, RowFn row_range, ColFn col_range) const {
+  void window(std::size_t c, const SmaWindowBox& box, RowFn row_range, ColFn col_range) const {
     const BevCellCoord& u = grid.coord(c);
-    switch (d) {
-      case kSmaWest: {  // (cx, cy - i), i = 0..K: one column, downwards in y
-        const std::size_t r = col_rank[c];
-        col_range(colLower(col_begin[c], r, u.y - k), r + 1);
-        break;
-      }
-      case kSmaEast: {  // (cx, cy + i)
-        const std::size_t r = col_rank[c];
-        col_range(r, colLower(r, col_end[c], u.y + k + 1));
-        break;
-      }
-      case kSmaNorth:  // (cx - i, cy): one row, downwards in x
-        row_range(rowLower(row_begin[c], c, u.x - k), c + 1);
-        break;
-      case kSmaSouth:  // (cx + i, cy)
-        row_range(c, rowLower(c, row_end[c], u.x + k + 1));
-        break;
-      default: {
-        const int h = k / 2;
-        auto it = std::lower_bound(row_y.begin(), row_y.end(), u.y - h);
-        for (; it != row_y.end() && *it <= u.y + h; ++it) {
-          const std::size_t row = static_cast<std::size_t>(it - row_y.begin());
-          const std::size_t b = rowLower(row_start[row], row_start[row + 1], u.x - h);
-          const std::size_t e = rowLower(b, row_start[row + 1], u.x + h + 1);
-          row_range(b, e);
-        }
-      }
+    if (box.oneColumn()) {
+      col_range(colLower(col_begin[c], col_end[c], u.y + box.dy_min),
+                colLower(col_begin[c], col_end[c], u.y + box.dy_max + 1));
+      return;
+    }
+    if (box.oneRow()) {
+      row_range(rowLower(row_begin[c], row_end[c], u.x + box.dx_min),
+                rowLower(row_begin[c], row_end[c], u.x + box.dx_max + 1));
+      return;
+    }
+    auto it = std::lower_bound(row_y.begin(), row_y.end(), u.y + box.dy_min);
+    for (; it != row_y.end() && *it <= u.y + box.dy_max; ++it) {
+      const std::size_t row = static_cast<std::size_t>(it - row_y.begin());
+      const std::size_t b = rowLower(row_start[row], row_start[row + 1], u.x + box.dx_min);
+      const std::size_t e = rowLower(b, row_start[row + 1], u.x + box.dx_max + 1);
+      row_range(b, e);
     }
   }
 };
 
+std::vector<SmaWindowBox> windowBoxes(int kernel_size) {
+  std::vector<SmaWindowBox> boxes;
+  for (int d = 0; d < kSmaDirections; ++d) boxes.push_back(smaWindowBox(d, kernel_size));
+  return boxes;
+}
+
 }  // namespace
 
 SmaWindows smaWindows(const BevGrid& grid, int kernel_size) {
-  checkKernel(kernel_size);
+  checkSmaKernel(kernel_size);
   const WindowIndex index(grid);
+  const std::vector<SmaWindowBox> boxes = windowBoxes(kernel_size);
   SmaWindows out;
   const std::size_t n = grid.cellCount();
   out.begin.reserve(n * kSmaDirections + 1);
@@ -129,7 +120,7 @@ SmaWindows smaWindows(const BevGrid& grid, int kernel_size) {
   for (std::size_t c = 0; c < n; ++c)
     for (int d = 0; d < kSmaDirections; ++d) {
       index.window(
-          c, d, kernel_size,
+          c, boxes[d],
           [&](std::size_t b, std::size_t e) {
             for (std::size_t p = b; p < e; ++p) out.cells.push_back(static_cast<std::uint32_t>(p));
           },
@@ -142,8 +133,9 @@ SmaWindows smaWindows(const BevGrid& grid, int kernel_size) {
 }
 
 std::vector<float> smaCentres(const BevGrid& grid, int kernel_size) {
-  checkKernel(kernel_size);
+  checkSmaKernel(kernel_size);
   const WindowIndex index(grid);
+  const std::vector<SmaWindowBox> boxes = windowBoxes(kernel_size);
   const std::size_t n = grid.cellCount();
   // Prefix sums of the cell means in row order and in column order.
   std::vector<double> rx(n + 1, 0.0), ry(n + 1, 0.0), cx(n + 1, 0.0), cy(n + 1, 0.0);
@@ -160,7 +152,7 @@ std::vector<float> smaCentres(const BevGrid& grid, int kernel_size) {
       double sx = 0.0, sy = 0.0;
       std::size_t count = 0;
       index.window(
-          c, d, kernel_size,
+          c, boxes[d],
           [&](std::size_t b, std::size_t e) {
             sx += rx[e] - rx[b];
             sy += ry[e] - ry[b];
@@ -217,7 +209,7 @@ std::vector<float> sparseMultiDirectionalAttention(const BevGrid& grid, const st
   if (cell_kernel.size() != n)
     throw Error("SMA: " + std::to_string(cell_kernel.size()) + " kernel sizes for " + std::to_string(n) + " cells");
   for (const int k : cell_kernel)
-    if (k != 0) checkKernel(k);
+    if (k != 0) checkSmaKernel(k);
   std::vector<float> out = grid.meanPositions();  // K = 0
   const std::set<int> sizes(cell_kernel.begin(), cell_kernel.end());
   for (const int k : sizes) {

@@ -119,29 +119,32 @@ void checkFinite(const ForegroundPoints& points, const char* who) {
 
 std::vector<std::uint32_t> BfsBackend::cluster(const ForegroundPoints& points, const SmaAttention&) const {
   points.validate();
-  const BevGrid grid(points.shifted_xy, cell_size_, {}, 0, max_cells_);
+  const BevGrid grid(points.shifted_xy, static_cast<float>(params_.cell_size), {}, 0, params_.max_cells);
   const std::vector<int> majority =
-      radius_by_class_.empty() ? std::vector<int>() : cellMajorityClass(grid, points.semantic);
-  return cellsToPoints(grid, grid.meanPositions(), radius_, majority, radius_by_class_);
+      params_.radius_by_class.empty() ? std::vector<int>() : cellMajorityClass(grid, points.semantic);
+  return cellsToPoints(grid, grid.meanPositions(), params_.radius, majority, params_.radius_by_class);
 }
 
 std::vector<std::uint32_t> SmacBackend::cluster(const ForegroundPoints& points, const SmaAttention& attention) const {
   points.validate();
-  const BevGrid grid(points.shifted_xy, cell_size_, points.features, points.feature_dim, max_cells_);
+  const BfsParams& bfs = params_.bfs;
+  const BevGrid grid(points.shifted_xy, static_cast<float>(bfs.cell_size), points.features, points.feature_dim,
+                     bfs.max_cells);
   stageDone("bev_grid");
   const std::vector<float> logits =
       attention ? attention(grid.meanFeatureMatrix(), grid.cellCount()) : std::vector<float>();
   stageDone("sma_mlp");
   // The cells' majority classes, once, for the per-class kernels and radii.
-  const std::vector<int> majority = kernel_by_class_.empty() && radius_by_class_.empty()
+  const std::vector<int> majority = params_.kernel_by_class.empty() && bfs.radius_by_class.empty()
                                         ? std::vector<int>()
                                         : cellMajorityClass(grid, points.semantic);
   const std::vector<float> attended =
-      kernel_by_class_.empty()
-          ? sparseMultiDirectionalAttention(grid, logits, SmaParams{kernel_})
-          : sparseMultiDirectionalAttention(grid, logits, valuePerCell(majority, kernel_, kernel_by_class_));
+      params_.kernel_by_class.empty()
+          ? sparseMultiDirectionalAttention(grid, logits, SmaParams{params_.kernel_size, bfs.cell_size})
+          : sparseMultiDirectionalAttention(grid, logits,
+                                            valuePerCell(majority, params_.kernel_size, params_.kernel_by_class));
   stageDone("sma");
-  std::vector<std::uint32_t> ids = cellsToPoints(grid, attended, radius_, majority, radius_by_class_);
+  std::vector<std::uint32_t> ids = cellsToPoints(grid, attended, bfs.radius, majority, bfs.radius_by_class);
   stageDone("bfs");
   return ids;
 }
@@ -182,35 +185,92 @@ std::vector<std::uint32_t> EuclideanBackend::cluster(const ForegroundPoints& poi
 
 std::vector<std::string> instanceBackendNames() { return {"smac", "bfs", "hdbscan", "meanshift", "euclidean"}; }
 
-std::unique_ptr<InstanceBackend> makeInstanceBackend(const InstanceParams& p) {
-  if (!(p.cell_size > 0.0f)) throw Error("instance backend: cell size must be positive");
+std::map<std::string, float> InstanceParams::defaultBfsRadiusByClass() {
+  return {{"car", 1.0f},        {"truck", 1.5f},        {"other-vehicle", 1.25f}, {"motorcycle", 0.6f},
+          {"motorcyclist", 0.6f}, {"bicycle", 0.5f}, {"bicyclist", 0.5f},       {"person", 0.3f}};
+}
+
+std::map<std::string, int> InstanceParams::defaultSmaKernelByClass() { return {{"bicycle", 0}}; }
+
+namespace {
+
+// Train id of the thing class `name`; throws naming the key and the thing classes.
+int thingClassId(const ClassConfig& classes, const std::string& name, const char* key) {
+  int id = -1;
+  std::string things;
+  for (const int t : classes.thingIds()) {
+    if (classes.trainName(t) == name) id = t;
+    things += (things.empty() ? "" : ", ") + classes.trainName(t);
+  }
+  if (id < 0) throw Error(std::string(key) + ": '" + name + "' is not a thing class (thing classes: " + things + ")");
+  return id;
+}
+
+// The per-class maps of `p` by train id of `classes`; every name must be a thing class
+// (checked whichever backend runs, so that a misspelt class is never silently ignored).
+struct ResolvedClassMaps {
+  std::map<int, float> bfs_radius;
+  std::map<int, int> sma_kernel;
+};
+ResolvedClassMaps resolveClassMaps(const InstanceParams& p, const ClassConfig& classes) {
+  ResolvedClassMaps out;
+  for (const auto& [name, r] : p.bfs_radius_by_class) out.bfs_radius[thingClassId(classes, name, "bfs_radius_by_class")] = r;
+  for (const auto& [name, k] : p.sma_kernel_by_class) out.sma_kernel[thingClassId(classes, name, "sma_kernel_by_class")] = k;
+  return out;
+}
+
+void checkBevCell(const InstanceParams& p) {
+  if (!(p.sma.cell_size > 0.0)) throw Error("instance backend: cell size must be positive");
   if (!(p.bfs_radius > 0.0f)) throw Error("instance backend: BFS radius must be positive");
-  if (p.backend == "smac" || p.backend == "bfs") {
-    std::vector<float> radii{p.bfs_radius};
-    for (const auto& [cls, r] : p.bfs_radius_by_class) {
-      if (!(r > 0.0f) || !std::isfinite(r))
-        throw Error("instance backend: BFS radius of class " + std::to_string(cls) + " must be positive");
-      radii.push_back(r);
-    }
-    for (const float r : radii)
-      if (!(r <= InstanceParams::kMaxBfsRadiusInCells * p.cell_size))
-        throw Error("instance backend: BFS radius " + std::to_string(r) + " m is more than " +
-                    std::to_string(static_cast<int>(InstanceParams::kMaxBfsRadiusInCells)) + " cells of " +
-                    std::to_string(p.cell_size) + " m");
+}
+
+BfsParams bfsParams(const InstanceParams& p, const ClassConfig& classes, const ResolvedClassMaps& maps) {
+  checkBevCell(p);
+  BfsParams out;
+  out.cell_size = p.sma.cell_size;
+  out.radius = p.bfs_radius;
+  out.max_cells = p.max_bev_cells;
+  out.radius_by_class = maps.bfs_radius;
+  std::vector<float> radii{p.bfs_radius};
+  for (const auto& [id, r] : out.radius_by_class) {
+    if (!(r > 0.0f) || !std::isfinite(r))
+      throw Error("instance backend: BFS radius of class " + classes.trainName(id) + " must be positive");
+    radii.push_back(r);
   }
-  if (p.backend == "smac") {
-    if (p.sma_kernel < 1 || p.sma_kernel > InstanceParams::kMaxSmaKernel)
-      throw Error("instance backend: SMA kernel size must be in [1, " + std::to_string(InstanceParams::kMaxSmaKernel) +
-                  "], got " + std::to_string(p.sma_kernel));
-    for (const auto& [cls, k] : p.sma_kernel_by_class)
-      if (k < 0 || k > InstanceParams::kMaxSmaKernel)
-        throw Error("instance backend: SMA kernel size of class " + std::to_string(cls) + " must be in [0, " +
-                    std::to_string(InstanceParams::kMaxSmaKernel) + "], got " + std::to_string(k));
-    return std::make_unique<SmacBackend>(p.cell_size, p.sma_kernel, p.bfs_radius, p.max_bev_cells,
-                                         p.bfs_radius_by_class, p.sma_kernel_by_class);
-  }
-  if (p.backend == "bfs")
-    return std::make_unique<BfsBackend>(p.cell_size, p.bfs_radius, p.max_bev_cells, p.bfs_radius_by_class);
+  for (const float r : radii)
+    if (!(r <= kMaxBfsRadiusInCells * p.sma.cell_size))
+      throw Error("instance backend: BFS radius " + std::to_string(r) + " m is more than " +
+                  std::to_string(static_cast<int>(kMaxBfsRadiusInCells)) + " cells of " +
+                  std::to_string(static_cast<float>(p.sma.cell_size)) + " m");
+  return out;
+}
+
+SmacParams smacParams(const InstanceParams& p, const ClassConfig& classes, const ResolvedClassMaps& maps) {
+  SmacParams out;
+  out.bfs = bfsParams(p, classes, maps);
+  out.kernel_size = p.sma.kernel_size;
+  if (p.sma.kernel_size < 1 || p.sma.kernel_size > kMaxSmaKernel)
+    throw Error("instance backend: SMA kernel size must be in [1, " + std::to_string(kMaxSmaKernel) + "], got " +
+                std::to_string(p.sma.kernel_size));
+  out.kernel_by_class = maps.sma_kernel;
+  for (const auto& [id, k] : out.kernel_by_class)
+    if (k < 0 || k > kMaxSmaKernel)
+      throw Error("instance backend: SMA kernel size of class " + classes.trainName(id) + " must be in [0, " +
+                  std::to_string(kMaxSmaKernel) + "], got " + std::to_string(k));
+  return out;
+}
+
+}  // namespace
+
+SmacParams resolveSmacParams(const InstanceParams& p, const ClassConfig& classes) {
+  return smacParams(p, classes, resolveClassMaps(p, classes));
+}
+
+std::unique_ptr<InstanceBackend> makeInstanceBackend(const InstanceParams& p, const ClassConfig& classes) {
+  const ResolvedClassMaps maps = resolveClassMaps(p, classes);
+  checkBevCell(p);
+  if (p.backend == "smac") return std::make_unique<SmacBackend>(smacParams(p, classes, maps));
+  if (p.backend == "bfs") return std::make_unique<BfsBackend>(bfsParams(p, classes, maps));
   if (p.backend == "hdbscan") {
     if (p.hdbscan.min_cluster_size < 2) throw Error("instance backend: HDBSCAN min_cluster_size must be >= 2");
     return std::make_unique<HdbscanBackend>(p.hdbscan, p.cluster_in_3d);

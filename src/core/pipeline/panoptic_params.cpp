@@ -26,13 +26,6 @@ void readSection(const YAML::Node& node, const std::string& section, const std::
 
 }  // namespace
 
-std::map<std::string, float> PanopticParams::defaultBfsRadiusByClass() {
-  return {{"car", 1.0f},        {"truck", 1.5f},        {"other-vehicle", 1.25f}, {"motorcycle", 0.6f},
-          {"motorcyclist", 0.6f}, {"bicycle", 0.5f}, {"bicyclist", 0.5f},       {"person", 0.3f}};
-}
-
-std::map<std::string, int> PanopticParams::defaultSmaKernelByClass() { return {{"bicycle", 0}}; }
-
 PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::string& source,
                                      const PanopticParams& base) {
   const YAML::Node root = detail::loadYaml(yaml_text, source);
@@ -40,26 +33,26 @@ PanopticParams PanopticParams::parse(const std::string& yaml_text, const std::st
   if (!root || root.IsNull()) return p;
   const detail::YamlMap keys(root, "", source);
   // One radius asked for, none per class: that radius for every class.
-  if (keys.has("bfs_radius") && !keys.has("bfs_radius_by_class")) p.bfs_radius_by_class.clear();
-  if (keys.has("sma_kernel") && !keys.has("sma_kernel_by_class")) p.sma_kernel_by_class.clear();  // likewise
+  if (keys.has("bfs_radius") && !keys.has("bfs_radius_by_class")) p.instance.bfs_radius_by_class.clear();
+  if (keys.has("sma_kernel") && !keys.has("sma_kernel_by_class")) p.instance.sma_kernel_by_class.clear();  // likewise
   for (const auto& entry : keys.entries()) {
     const std::string& key = entry.name;
     const YAML::Node& v = entry.value;
     if (key == "backend") readInto(v, key, p.instance.backend, source);
-    else if (key == "cell_size") readInto(v, key, p.instance.cell_size, source);
-    else if (key == "sma_kernel") readInto(v, key, p.instance.sma_kernel, source);
+    else if (key == "cell_size") readInto(v, key, p.instance.sma.cell_size, source);
+    else if (key == "sma_kernel") readInto(v, key, p.instance.sma.kernel_size, source);
     else if (key == "sma_kernel_by_class") {
-      p.sma_kernel_by_class.clear();
+      p.instance.sma_kernel_by_class.clear();
       readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
-        readInto(n, key + "." + k, p.sma_kernel_by_class[k], source);
+        readInto(n, key + "." + k, p.instance.sma_kernel_by_class[k], source);
         return true;
       });
     }
     else if (key == "bfs_radius") readInto(v, key, p.instance.bfs_radius, source);
     else if (key == "bfs_radius_by_class") {
-      p.bfs_radius_by_class.clear();
+      p.instance.bfs_radius_by_class.clear();
       readSection(v, key, source, [&](const std::string& k, const YAML::Node& n) {
-        readInto(n, key + "." + k, p.bfs_radius_by_class[k], source);
+        readInto(n, key + "." + k, p.instance.bfs_radius_by_class[k], source);
         return true;
       });
     }

@@ -122,31 +122,6 @@ std::vector<std::uint32_t> encodeLabels(const PointLabels& labels, const ClassCo
   return out;
 }
 
-namespace {
-
-// Train id of the thing class `name`; throws naming the key and the thing classes.
-int thingClassId(const ClassConfig& classes, const std::string& name, const char* key) {
-  int id = -1;
-  std::string things;
-  for (const int t : classes.thingIds()) {
-    if (classes.trainName(t) == name) id = t;
-    things += (things.empty() ? "" : ", ") + classes.trainName(t);
-  }
-  if (id < 0) throw Error(std::string(key) + ": '" + name + "' is not a thing class (thing classes: " + things + ")");
-  return id;
-}
-
-}  // namespace
-
-InstanceParams resolveInstanceParams(const PanopticParams& params, const ClassConfig& classes) {
-  InstanceParams p = params.instance;
-  for (const auto& [name, radius] : params.bfs_radius_by_class)
-    p.bfs_radius_by_class[thingClassId(classes, name, "bfs_radius_by_class")] = radius;
-  for (const auto& [name, k] : params.sma_kernel_by_class)
-    p.sma_kernel_by_class[thingClassId(classes, name, "sma_kernel_by_class")] = k;
-  return p;
-}
-
 PanopticPipeline::PanopticPipeline(std::shared_ptr<SemanticBackend> backend, ClassConfig classes,
                                    PanopticParams params)
     : PanopticPipeline(backend, std::move(classes), std::move(params),
@@ -158,7 +133,7 @@ PanopticPipeline::PanopticPipeline(std::shared_ptr<SemanticBackend> backend, Cla
       classes_(std::move(classes)),
       params_(std::move(params)),
       projection_(sensor),
-      instances_(makeInstanceBackend(resolveInstanceParams(params_, classes_))) {
+      instances_(makeInstanceBackend(params_.instance, classes_)) {
   if (!backend_) throw Error("PanopticPipeline: no semantic backend");
 }
 

@@ -7,33 +7,18 @@
 ///
 ///   C_f(u) = sum_d softmax(logits(u))_d * C_d(u),   d in W, E, N, S, C.
 ///
-/// Windows, for kernel size K >= 1, as offsets (di, dj) on the cell indices (cx, cy),
-/// exactly as the paper's Omega(K) sets with (di, dj) read as (x index, y index):
-///   W: (0, -i)   E: (0, +i)   N: (-i, 0)   S: (+i, 0)     for i = 0 .. K
-///   (K + 1 cells each, the centre cell included: Omega_W(K) = {(0, i) | i in [-K, 0]});
-///   C: the square |di|, |dj| <= K / 2 (integer division; 7 x 7 for K = 7).
-/// These are the windows of the network's differentiable SMA (pcl_smac::net::smaWindows
-/// in net/sma_torch.h), so the attention logits it learned mean the same directions here.
-/// Empty cells do not count (the occupancy O in eq. 4), so every window holds at least the
-/// centre cell. The network's differentiable SMA (pcl_smac::net) uses smaWindows() so that
-/// training and inference see the same neighbourhoods. See docs/clustering.md.
+/// The windows, directions and parameters are those of sma_windows.h, which the network's
+/// differentiable SMA (net/sma_torch.h) uses too, so the attention logits it learned mean
+/// the same neighbourhoods here. See docs/clustering.md.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "pcl_smac/core/bev/bev_grid.h"
+#include "pcl_smac/core/bev/sma_windows.h"
 
 namespace pcl_smac {
-
-/// Order of the five SMA directions, in logits and centres (as SemanticBackend::smaAttentionLogits).
-enum SmaDirection : int { kSmaWest = 0, kSmaEast = 1, kSmaNorth = 2, kSmaSouth = 3, kSmaCentre = 4 };
-constexpr int kSmaDirections = 5;
-
-/// Parameters of SMA. Default from the paper: K = 7.
-struct SmaParams {
-  int kernel_size = 7;  ///< K >= 1.
-};
 
 /// The cells of every window: for cell c and direction d, the cell indices
 /// `cells[begin[c * 5 + d] .. begin[c * 5 + d + 1])` (ascending along the window).

@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "pcl_smac/core/bev/bev_grid.h"
+#include "pcl_smac/core/bev/sma_windows.h"
+#include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/cluster/hdbscan.h"
 #include "pcl_smac/core/cluster/mean_shift.h"
 
@@ -43,30 +45,57 @@ struct ForegroundPoints {
 /// SemanticBackend::smaAttentionLogits. An empty function means equal weights.
 using SmaAttention = std::function<std::vector<float>(const std::vector<float>& cell_features, std::size_t n)>;
 
-/// Parameters of every backend, in one struct; `backend` picks the one that runs.
+/// Largest SMA kernel the smac backend accepts (K x K window per cell).
+constexpr int kMaxSmaKernel = 63;
+/// Largest BFS radius / cell size the smac and bfs backends accept (the BFS looks at
+/// (2 ratio + 1)^2 cells around each cell).
+constexpr float kMaxBfsRadiusInCells = 64.0f;
+/// Default of the most occupied BEV cells: 2^20, 4x the points of an Ouster OS1-128
+/// sweep, so a real sweep never reaches it even with every point in its own cell.
+constexpr std::size_t kDefaultMaxBevCells = std::size_t{1} << 20;
+
+/// The bfs backend's own parameters; per-class values by train id.
+struct BfsParams {
+  double cell_size = 0.5;  ///< BEV cell side, metres.
+  float radius = 0.75f;    ///< BFS link radius between cell positions, metres.
+  /// BFS radius of the cells of a class (train id -> metres; a cell's class is the
+  /// majority class of its points), others keep `radius`; two cells are linked within the
+  /// smaller of their radii. Empty: one radius, as in the paper.
+  std::map<int, float> radius_by_class;
+  /// Most occupied BEV cells a scan may produce; more is a pcl_smac::Error naming both
+  /// counts, raised when the grid is built. 0 = no limit.
+  std::size_t max_cells = kDefaultMaxBevCells;
+};
+
+/// The smac backend's own parameters: its grid and BFS, and SMA's kernel.
+struct SmacParams {
+  BfsParams bfs;        ///< Grid and BFS of the attended cell positions.
+  int kernel_size = 7;  ///< SMA kernel size K (sma_windows.h).
+  /// SMA kernel size of the cells of a class (train id -> K, 0 = no attention: the cell
+  /// keeps its mean position, as in bfs; a cell's class is the majority class of its
+  /// points); others keep kernel_size. Empty: one K, as in the paper.
+  std::map<int, int> kernel_by_class;
+};
+
+/// Every setting of the instance step as a user gives it (params YAML, the facade's
+/// setters): `backend` picks the backend, the others are its settings; per-class values are
+/// by class name. makeInstanceBackend resolves the names against the class table, once, into
+/// the chosen backend's own parameters.
 struct InstanceParams {
-  /// Default of max_bev_cells: 2^20, 4x the points of an Ouster OS1-128 sweep, so a real
-  /// sweep never reaches it even with every point in its own cell.
-  static constexpr std::size_t kDefaultMaxBevCells = std::size_t{1} << 20;
-  /// Largest SMA kernel makeInstanceBackend accepts (K x K window per cell).
-  static constexpr int kMaxSmaKernel = 63;
-  /// Largest bfs_radius / cell_size makeInstanceBackend accepts (the BFS looks at
-  /// (2 ratio + 1)^2 cells around each cell).
-  static constexpr float kMaxBfsRadiusInCells = 64.0f;
   std::string backend = "smac";  ///< smac, bfs, hdbscan, meanshift, euclidean.
-  float cell_size = 0.5f;        ///< BEV cell side, metres (paper: 0.5).
-  int sma_kernel = 7;            ///< SMA kernel size K (paper: 7), see sma.h.
-  float bfs_radius = 0.75f;      ///< BFS link radius between cell positions, metres.
-  /// smac, bfs: BFS radius of the cells of a class (train id -> metres; a cell's class is
-  /// the majority class of its points), others keep bfs_radius; two cells are linked
-  /// within the smaller of their radii. Empty (default): one radius, as in the paper.
-  std::map<int, float> bfs_radius_by_class;
-  /// smac: SMA kernel size of the cells of a class (train id -> K, 0 = no attention: the
-  /// cell keeps its mean position, as in bfs; a cell's class is the majority class of its
-  /// points); others keep sma_kernel. Empty (default): one K, as in the paper.
-  std::map<int, int> sma_kernel_by_class;
-  /// Most occupied BEV cells (smac, bfs) a scan may produce; more is a pcl_smac::Error
-  /// naming both counts, raised when the grid is built. 0 = no limit.
+  SmaParams sma;                 ///< BEV cell (smac, bfs) and SMA kernel K (smac): 0.5 m, 7.
+  float bfs_radius = 0.75f;      ///< smac, bfs: BFS link radius between cell positions, metres.
+  /// smac, bfs: BFS radius per thing class (class name -> metres), as BfsParams::radius_by_class;
+  /// classes not listed use bfs_radius. The default gives every thing class its own radius
+  /// (vehicles larger, people smaller; docs/clustering.md, "BFS radius per class"); empty =
+  /// the paper's single radius for all.
+  std::map<std::string, float> bfs_radius_by_class = defaultBfsRadiusByClass();
+  /// smac: SMA kernel size per thing class (class name -> K, 0 = no attention), as
+  /// SmacParams::kernel_by_class; classes not listed use sma.kernel_size. The default leaves
+  /// bicycles out of SMA (docs/clustering.md, "SMA kernel per class"); empty = the paper's
+  /// one K for all.
+  std::map<std::string, int> sma_kernel_by_class = defaultSmaKernelByClass();
+  /// smac, bfs: most occupied BEV cells a scan may produce (BfsParams::max_cells).
   std::size_t max_bev_cells = kDefaultMaxBevCells;
   /// min_cluster_size 10, min_samples = min_cluster_size, cluster_selection_epsilon 0.3 m
   /// (shifted points of one object nearly coincide; without a floor HDBSCAN splits them
@@ -76,6 +105,12 @@ struct InstanceParams {
   float euclidean_tolerance = 0.5f;  ///< pcl::EuclideanClusterExtraction cluster tolerance, metres.
   bool cluster_in_3d = false;    ///< Point backends: use the original z as third coordinate.
   bool per_class = false;        ///< Cluster each semantic class on its own.
+
+  /// car 1.0, truck 1.5, other-vehicle 1.25, motorcycle 0.6, motorcyclist 0.6, bicycle 0.5,
+  /// bicyclist 0.5, person 0.3 (metres).
+  static std::map<std::string, float> defaultBfsRadiusByClass();
+  /// bicycle 0.
+  static std::map<std::string, int> defaultSmaKernelByClass();
 };
 
 /// Majority class of the points of every cell of `grid` (`semantic`: the grid's items'
@@ -107,40 +142,23 @@ class InstanceBackend {
 /// BFS with radius r on the BEV grid's cell means.
 class BfsBackend : public InstanceBackend {
  public:
-  BfsBackend(float cell_size, float radius, std::size_t max_cells = InstanceParams::kDefaultMaxBevCells,
-             std::map<int, float> radius_by_class = {})
-      : cell_size_(cell_size), radius_(radius), max_cells_(max_cells), radius_by_class_(std::move(radius_by_class)) {}
+  explicit BfsBackend(BfsParams params) : params_(std::move(params)) {}
   std::string name() const override { return "bfs"; }
   std::vector<std::uint32_t> cluster(const ForegroundPoints& points, const SmaAttention& attention) const override;
 
  private:
-  float cell_size_, radius_;
-  std::size_t max_cells_;
-  std::map<int, float> radius_by_class_;
+  BfsParams params_;
 };
 
 /// SMAC: BEV grid -> SMA (attended cell positions) -> BFS with radius r.
 class SmacBackend : public InstanceBackend {
  public:
-  SmacBackend(float cell_size, int kernel_size, float radius,
-              std::size_t max_cells = InstanceParams::kDefaultMaxBevCells, std::map<int, float> radius_by_class = {},
-              std::map<int, int> kernel_by_class = {})
-      : cell_size_(cell_size),
-        kernel_(kernel_size),
-        radius_(radius),
-        max_cells_(max_cells),
-        radius_by_class_(std::move(radius_by_class)),
-        kernel_by_class_(std::move(kernel_by_class)) {}
+  explicit SmacBackend(SmacParams params) : params_(std::move(params)) {}
   std::string name() const override { return "smac"; }
   std::vector<std::uint32_t> cluster(const ForegroundPoints& points, const SmaAttention& attention) const override;
 
  private:
-  float cell_size_;
-  int kernel_;
-  float radius_;
-  std::size_t max_cells_;
-  std::map<int, float> radius_by_class_;
-  std::map<int, int> kernel_by_class_;
+  SmacParams params_;
 };
 
 /// HDBSCAN on the shifted points; noise gets 0.
@@ -180,8 +198,14 @@ class EuclideanBackend : public InstanceBackend {
   bool in_3d_;
 };
 
-/// The backend named by `params.backend`. Throws pcl_smac::Error listing the known names.
-std::unique_ptr<InstanceBackend> makeInstanceBackend(const InstanceParams& params);
+/// The backend named by `params.backend`, with its own parameters resolved from `params`:
+/// class names to train ids of `classes`. Throws pcl_smac::Error for an unknown backend
+/// (listing the known names), a class name that is not a thing class of `classes`, or a
+/// value out of range.
+std::unique_ptr<InstanceBackend> makeInstanceBackend(const InstanceParams& params, const ClassConfig& classes);
+/// The smac backend's parameters from `params` (names resolved against `classes`), checked
+/// as makeInstanceBackend checks them.
+SmacParams resolveSmacParams(const InstanceParams& params, const ClassConfig& classes);
 /// smac, bfs, hdbscan, meanshift, euclidean.
 std::vector<std::string> instanceBackendNames();
 

@@ -11,8 +11,8 @@ namespace pcl_smac {
 /// Limits applied by the scan readers (readBin, readPcd, readCloud, readLabels).
 struct ScanLimits {
   /// Default maximum points per scan: 5 million, about 20x an Ouster OS1-128 sweep
-  /// (262k points) and 40x a SemanticKITTI HDL-64E scan (~125k). A 5M-point scan needs
-  /// about 250 MB through the range projection.
+  /// (262k points) and 40x a SemanticKITTI HDL-64E scan (~125k); docs/hardening.md gives the
+  /// memory such a scan needs through the range projection.
   static constexpr std::size_t kDefaultMaxPoints = 5'000'000;
   /// Hard ceiling: point indices are int32 in the range image maps.
   static constexpr std::size_t kAbsoluteMaxPoints = 2'147'483'647;

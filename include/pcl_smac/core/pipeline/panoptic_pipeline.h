@@ -26,37 +26,20 @@ namespace pcl_smac {
 
 /// Every parameter of the pipeline after the network, with the paper's defaults.
 struct PanopticParams {
-  InstanceParams instance;                ///< backend "smac", cell 0.5 m, K 7, BFS radius 0.75 m.
+  /// The instance step: backend "smac", cell 0.5 m, K 7, BFS radius 0.75 m, per-class radii
+  /// and kernels by class name (resolved against the pipeline's class table when it is built).
+  InstanceParams instance;
   std::size_t min_points_per_instance = 5;  ///< Smaller instances are dissolved (instance 0).
   /// Majority voting rewrites an instance's classes only when its majority class holds at
   /// least this share of its points (majorityVote); 0 (default) = always, as the paper.
   double vote_min_share = 0.0;
   bool use_knn = true;                    ///< KNN label transfer (true) or pixel lookup (false).
   /// With use_knn: false (default) = RangeNet++'s vote over every point, which also
-  /// smooths the pixel winners' labels (PQ +0.007, mIoU +0.002 on validation scans,
-  /// docs/clustering.md); true = only the points that lost their pixel to a closer point
-  /// vote (the winners keep their pixel's prediction), about 7x cheaper.
+  /// smooths the pixel winners' labels; true = only the points that lost their pixel to a
+  /// closer point vote (the winners keep their pixel's prediction), much cheaper.
+  /// docs/clustering.md has the measured cost and gain of each.
   bool knn_lost_points_only = false;
   KnnParams knn;                          ///< k 5, window 5, sigma 1, cutoff 1 m.
-  /// BFS radius per thing class, by class name: the pipeline resolves the names against its
-  /// class table into instance.bfs_radius_by_class (an unknown or non-thing name is an
-  /// error); classes not listed use instance.bfs_radius. The default gives every thing class
-  /// its own radius (vehicles larger, people smaller), chosen on validation scans of the
-  /// shipped model (docs/clustering.md, "BFS radius per class"); empty = the paper's single
-  /// radius for all.
-  std::map<std::string, float> bfs_radius_by_class = defaultBfsRadiusByClass();
-  /// car 1.0, truck 1.5, other-vehicle 1.25, motorcycle 0.6, motorcyclist 0.6, bicycle 0.5,
-  /// bicyclist 0.5, person 0.3 (metres).
-  static std::map<std::string, float> defaultBfsRadiusByClass();
-  /// SMA kernel size per thing class, by class name (smac backend), resolved like
-  /// bfs_radius_by_class into instance.sma_kernel_by_class; 0 = no attention (the cells keep
-  /// their mean shifted position); classes not listed use instance.sma_kernel. The default
-  /// leaves bicycles out of SMA (parked bicycles stand closer than SMA's windows and were
-  /// pulled into one object; docs/clustering.md, "SMA kernel per class"); empty = the
-  /// paper's one K for all.
-  std::map<std::string, int> sma_kernel_by_class = defaultSmaKernelByClass();
-  /// bicycle 0.
-  static std::map<std::string, int> defaultSmaKernelByClass();
 
   /// Reads a YAML file; keys (all optional): backend, cell_size, sma_kernel,
   /// sma_kernel_by_class: {class name: K, ...} (sma_kernel without it means that one K for
@@ -74,12 +57,6 @@ struct PanopticParams {
                               const PanopticParams& base);
   static PanopticParams parse(const std::string& yaml_text, const std::string& source);
 };
-
-/// `params.instance` with `params.bfs_radius_by_class` and `params.sma_kernel_by_class`
-/// resolved to train ids of `classes` (added to, and overriding, instance.bfs_radius_by_class
-/// and instance.sma_kernel_by_class). Throws pcl_smac::Error naming a class that is not a
-/// thing class of the table.
-InstanceParams resolveInstanceParams(const PanopticParams& params, const ClassConfig& classes);
 
 /// Thing pixels of a prediction as the instance backends' input, with their pixels.
 struct Foreground {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_smac/core/bev/sma_windows.h"
 #include "pcl_smac/core/range/range_projection.h"
 
 namespace pcl_smac {
@@ -51,10 +52,10 @@ class SemanticBackend {
   /// Whether smaAttentionLogits is available (false: SMA falls back to equal weights).
   virtual bool hasSmaHead() const { return false; }
   /// SMA's attention MLP (eq. 5): `cell_features` is n x F (the mean of the per-pixel
-  /// `features` of each occupied BEV cell, row-major); returns n x 5 logits in the order
-  /// W, E, N, S, C. The softmax is applied by the caller.
+  /// `features` of each occupied BEV cell, row-major); returns n x kSmaDirections logits in
+  /// the order of SmaDirection (W, E, N, S, C). The softmax is applied by the caller.
   virtual std::vector<float> smaAttentionLogits(const std::vector<float>& cell_features, std::size_t n) {
-    return std::vector<float>(n * 5, 0.0f);
+    return std::vector<float>(n * kSmaDirections, 0.0f);
   }
   /// Sets the number of threads the backend may use (0 = all cores).
   virtual void setNumberOfThreads(int threads) {}

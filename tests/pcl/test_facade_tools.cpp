@@ -1,4 +1,4 @@
-// The example programs on the bundled simulated scan, with the ground truth as semantics
+// The facade tools (smac_segment, smac_infer) on the bundled simulated scan, with the ground truth as semantics
 // (the --oracle switch), so the tests do not depend on a trained model.
 #include <gtest/gtest.h>
 
@@ -23,14 +23,14 @@ using pcl_smac_test::runTool;
 using pcl_smac_test::ScratchDir;
 
 namespace {
-const std::string kExamples = std::string(PCL_SMAC_BINARY_DIR) + "/examples/";
+const std::string kTools = std::string(PCL_SMAC_BINARY_DIR) + "/tools/";
 const std::string kScan = std::string(PCL_SMAC_SOURCE_DIR) + "/data/samples/sim_hdl64.bin";
 const std::string kLabels = std::string(PCL_SMAC_SOURCE_DIR) + "/data/samples/sim_hdl64.label";
 }  // namespace
 
 TEST(SmacSegment, WritesLabelsColouredPcdAndPng) {
   ScratchDir dir;
-  const auto r = runTool(kExamples + "smac_segment",
+  const auto r = runTool(kTools + "smac_segment",
                          {kScan, dir.file("out.pcd"), "--labels", kLabels, "--oracle", "--color"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("car"), std::string::npos) << r.output;
@@ -73,7 +73,7 @@ TEST(SmacSegment, WritesLabelsColouredPcdAndPng) {
 // classes of the printed per-class table, with the same counts.
 TEST(SmacSegment, FigureKeyMatchesThePrintedCounts) {
   ScratchDir dir;
-  const auto r = runTool(kExamples + "smac_segment", {kScan, dir.file("out.pcd"), "--labels", kLabels, "--oracle",
+  const auto r = runTool(kTools + "smac_segment", {kScan, dir.file("out.pcd"), "--labels", kLabels, "--oracle",
                                                       "--color", "--outlines"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::vector<std::string> printed;  // "name points instances truth" of the table
@@ -114,18 +114,18 @@ TEST(SmacSegment, FigureKeyMatchesThePrintedCounts) {
 
 TEST(SmacSegment, BadInputsFailClearly) {
   ScratchDir dir;
-  auto r = runTool(kExamples + "smac_segment", {dir.file("missing.bin"), dir.file("out.pcd")});
+  auto r = runTool(kTools + "smac_segment", {dir.file("missing.bin"), dir.file("out.pcd")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("missing.bin"), std::string::npos) << r.output;
-  r = runTool(kExamples + "smac_segment", {kScan, kScan, "--labels", kLabels, "--oracle"});
+  r = runTool(kTools + "smac_segment", {kScan, kScan, "--labels", kLabels, "--oracle"});
   EXPECT_NE(r.exit_code, 0);  // never overwrite the input
-  r = runTool(kExamples + "smac_segment", {kScan, dir.file("o.pcd"), "--oracle"});
+  r = runTool(kTools + "smac_segment", {kScan, dir.file("o.pcd"), "--oracle"});
   EXPECT_EQ(r.exit_code, 2) << r.output;  // --oracle without --labels
-  r = runTool(kExamples + "smac_segment", {kScan, dir.file("o.pcd"), "--labels", kLabels, "--oracle", "--backend", "dbscan"});
+  r = runTool(kTools + "smac_segment", {kScan, dir.file("o.pcd"), "--labels", kLabels, "--oracle", "--backend", "dbscan"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("dbscan"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir.file("o.pcd")));
-  r = runTool(kExamples + "smac_segment", {kScan, dir.file("o.pcd"), "--model", dir.file("none.smac")});
+  r = runTool(kTools + "smac_segment", {kScan, dir.file("o.pcd"), "--model", dir.file("none.smac")});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("none.smac"), std::string::npos) << r.output;
 }
@@ -135,7 +135,7 @@ TEST(SmacSegment, ParamsWithAComplexKeyFailNamingTheFile) {
   ScratchDir dir;
   const std::string crash =
       std::string(PCL_SMAC_SOURCE_DIR) + "/fuzz/regressions/fuzz_panoptic_params/refused_complex_key.yaml";
-  const auto r = runTool(kExamples + "smac_segment",
+  const auto r = runTool(kTools + "smac_segment",
                          {kScan, dir.file("o.pcd"), "--labels", kLabels, "--oracle", "--params", crash});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("smac_segment: error: " + crash + ": a mapping as a key"), std::string::npos) << r.output;
@@ -154,7 +154,7 @@ TEST(SmacInfer, WritesEveryScanAndResumes) {
     pcl_smac::writeBin(pcl_smac::sequenceFilePath(dir.file("data"), 8, "velodyne", name, ".bin"), scan);
     pcl_smac::writeLabels(pcl_smac::sequenceFilePath(dir.file("data"), 8, "labels", name, ".label"), truth);
   }
-  auto r = runTool(kExamples + "smac_infer", {"--dataset", dir.file("data"), "--output", dir.file("pred"), "--oracle"});
+  auto r = runTool(kTools + "smac_infer", {"--dataset", dir.file("data"), "--output", dir.file("pred"), "--oracle"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("2 scans to segment"), std::string::npos) << r.output;
   const std::string first = pcl_smac::predictionPath(dir.file("pred"), 8, "000000");
@@ -162,7 +162,7 @@ TEST(SmacInfer, WritesEveryScanAndResumes) {
   // Resume: a removed prediction is redone, the other is kept as it is.
   std::filesystem::remove(pcl_smac::predictionPath(dir.file("pred"), 8, "000001"));
   const auto before = std::filesystem::last_write_time(first);
-  r = runTool(kExamples + "smac_infer", {"--dataset", dir.file("data"), "--output", dir.file("pred"), "--oracle"});
+  r = runTool(kTools + "smac_infer", {"--dataset", dir.file("data"), "--output", dir.file("pred"), "--oracle"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("1 scans to segment, 1 already done"), std::string::npos) << r.output;
   EXPECT_EQ(std::filesystem::last_write_time(first), before);
@@ -171,7 +171,7 @@ TEST(SmacInfer, WritesEveryScanAndResumes) {
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.file("pred/sequences/08/predictions"))) files += e.is_regular_file();
   EXPECT_EQ(files, 2u);
-  r = runTool(kExamples + "smac_infer", {"--dataset", dir.file("nowhere"), "--output", dir.file("pred")});
+  r = runTool(kTools + "smac_infer", {"--dataset", dir.file("nowhere"), "--output", dir.file("pred")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("nowhere"), std::string::npos);
 }
