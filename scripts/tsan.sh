@@ -19,9 +19,10 @@ flags="-fsanitize=thread -g -O1 -fno-omit-frame-pointer"
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
   -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread -DPCL_SMAC_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build" --target pcl_smac_pcl_tests -j "$(nproc)"
+# The options hold for the build too: CTest's test discovery runs the test program at link time.
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$here/scripts/tsan_suppressions.txt:${TSAN_OPTIONS:-}"
 export OMP_NUM_THREADS=1
+cmake --build "$build" --target pcl_smac_pcl_tests -j "$(nproc)"
 # TSan's shadow memory needs the classic address layout: without ASLR (setarch -R) it also
 # runs on kernels whose mmap randomisation it does not expect.
 setarch "$(uname -m)" -R "$build/tests/pcl_smac_pcl_tests" --gtest_filter="${TSAN_GTEST_FILTER:-FacadeThreads.*}"

@@ -56,7 +56,10 @@ ConvBnActImpl::ConvBnActImpl(int in, int out, int kernel, int stride, int dilati
 
 torch::Tensor ConvBnActImpl::forward(const torch::Tensor& x) {
   if (folded_weight_.defined() && !is_training() && !torch::GradMode::is_enabled()) {
-    auto y = torch::conv2d(x.contiguous(kChannelsLast), folded_weight_, folded_bias_, stride_, padding_, dilation_);
+    // Two-element stride, padding and dilation (the same convolution as one element each):
+    // the form LibTorch's profiler needs to count the convolution's FLOPs (bench_network).
+    auto y = torch::conv2d(x.contiguous(kChannelsLast), folded_weight_, folded_bias_, {stride_, stride_},
+                           {padding_, padding_}, {dilation_, dilation_});
     return relu_ ? torch::relu_(y) : y;
   }
   auto y = detail::batchNorm(*bn_, conv_(x.contiguous(kChannelsLast)));

@@ -1,8 +1,11 @@
 #include "pcl_smac/net/net_backend.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <optional>
+
+#include <dlfcn.h>
 
 #include <c10/core/Allocator.h>
 #include <c10/util/ThreadLocalDebugInfo.h>
@@ -151,11 +154,26 @@ std::vector<float> NetBackend::smaAttentionLogits(const std::vector<float>& cell
   return std::vector<float>(l.data_ptr<float>(), l.data_ptr<float>() + n * kSmaDirections);
 }
 
+namespace {
+
+// OpenBLAS (Debian's BLAS for LibTorch's matrix products, libopenblas0-pthread) runs its own
+// thread pool, sized from the cores it sees at start, which torch::set_num_threads does not
+// reach. Its setter is looked up at run time, so any other BLAS works unchanged.
+void setBlasThreads(int n) {
+  using SetThreads = void (*)(int);
+  static const auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  static std::atomic<int> current{-1};  // the count last set; facades in threads call this too
+  if (set && current.exchange(n) != n) set(n);
+}
+
+}  // namespace
+
 void NetBackend::setNumberOfThreads(int threads) {
   const int n = threads > 0 ? threads : availableCores();
   // LibTorch's count is process-wide; setting it is not free (OpenMP, MKL and pthreadpool are
   // told), so only when it changes.
   if (torch::get_num_threads() != n) torch::set_num_threads(n);
+  setBlasThreads(n);
 }
 
 std::unique_ptr<SemanticBackend> loadModel(const std::string& path) {

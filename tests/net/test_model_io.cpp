@@ -14,14 +14,15 @@
 #include "pcl_smac/core/pipeline/semantic_backend.h"
 #include "pcl_smac/net/net_backend.h"
 #include "pcl_smac/net/model_io.h"
+#include "test_support.h"
 
 using namespace pcl_smac::net;
 
 namespace {
+// A file in this process's scratch directory, which is removed when the process exits.
 std::string tempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("pcl_smac_net_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static const pcl_smac_test::ScratchDir dir;
+  return dir.file(name);
 }
 
 ModelInfo tinyInfo(int classes = 20) {

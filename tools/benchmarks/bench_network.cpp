@@ -11,16 +11,25 @@
 //   clsa/ops_vs_fused/<preset>  one CLSA convolution without gradients: LibTorch ops vs
 //                      the fused kernel, alternating.
 //   conv3x3/<layout>   the layout reference: one 3x3 convolution 32 -> 32 at 64 x 2048.
+//   flops/<preset>     the FLOPs of one forward pass, block by block (LibTorch's profiler for
+//                      convolutions and matrix products, the CLSA kernels from their shapes);
+//                      with blocks/<preset> in the same run, each block's achieved GFLOP/s.
+//   gemm/<M>x<K>x<N>   a float matrix product at the sizes of the network's convolutions (as
+//                      im2col GEMMs) and a large square one: the rate the machine reaches.
+// The FLOP table gives the machine's peak: cores x 32 FLOP per cycle (AVX2, two FMA units)
+// x the highest clock /proc/cpuinfo reports.
 // After the runs, markdown tables give medians over the iterations (--runs=N, default 11).
 // Options: --model=PATH (cpu preset weights; default $PCL_SMAC_MODEL, then the shipped
 // data/models/default.smac, else random weights: the timing does not depend on them),
 // --scan=PATH (.bin), --runs=N, --threads=N (LibTorch threads, default 2).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -30,6 +39,7 @@
 #include <torch/torch.h>
 
 #include "bench_support.h"
+#include "network_flops.h"
 #include "pcl_smac/core/io/data_paths.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/formats.h"
@@ -275,6 +285,94 @@ void BM_ClsaPaths(benchmark::State& state, const std::string& preset) {
   state.counters["max_abs_diff"] = max_diff;
 }
 
+// FLOPs of one forward pass per block (counted once; they do not depend on the weights).
+std::map<std::string, std::vector<bench_flops::BlockFlops>> g_flops;
+
+void BM_Flops(benchmark::State& state, const std::string& preset) {
+  const Model model = makeModel(preset);
+  SmacNet net = model.backend->network();
+  const RangeImage image = RangeProjection(model.backend->sensor(), model.backend->info().normalization).project(scan());
+  const auto [input, geometry] = imageTensors(image);
+  for (auto _ : state) g_flops[preset] = bench_flops::countForwardFlops(net, input, geometry);
+  double total = 0;
+  for (const auto& b : g_flops[preset]) total += b.total();
+  state.counters["gflop"] = total * 1e-9;
+}
+
+// A float matrix product M x K times K x N on the LibTorch threads.
+std::map<std::string, std::vector<double>> g_gemm;  // "MxKxN" -> ms per product
+const std::vector<std::array<int64_t, 3>> kGemmSizes{
+    {131072, 144, 16},  // a 3x3 convolution 16 -> 16 at 64 x 2048 as an im2col GEMM (cpu preset)
+    {131072, 16, 16},   // a 1x1 convolution 16 -> 16 at 64 x 2048
+    {32768, 288, 32},   // a 3x3 convolution 32 -> 32 at 32 x 1024
+    {1024, 1024, 1024}  // large and square: near the machine's peak
+};
+
+void BM_Gemm(benchmark::State& state, std::array<int64_t, 3> mkn) {
+  torch::set_num_threads(g_threads);
+  torch::NoGradGuard no_grad;
+  const auto a = torch::randn({mkn[0], mkn[1]}), b = torch::randn({mkn[1], mkn[2]});
+  auto c = torch::mm(a, b);  // warm-up
+  auto& v = g_gemm[std::to_string(mkn[0]) + "x" + std::to_string(mkn[1]) + "x" + std::to_string(mkn[2])];
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    torch::mm_out(c, a, b);
+    benchmark::DoNotOptimize(c.data_ptr<float>());
+    v.push_back(ms(t0, Clock::now()));
+  }
+}
+
+// The machine's peak in GFLOP/s on `cores` cores: 32 FLOP per cycle and core (AVX2, two
+// 8-wide FMA units) at the highest clock /proc/cpuinfo reports; 0 when it reports none.
+double peakGflops(int cores) {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  double mhz = 0;
+  while (std::getline(f, line))
+    if (line.rfind("cpu MHz", 0) == 0) mhz = std::max(mhz, std::atof(line.substr(line.find(':') + 1).c_str()));
+  return cores * 32.0 * mhz * 1e-3;
+}
+
+void printFlopTables() {
+  if (g_flops.empty() && g_gemm.empty()) return;
+  const double peak = peakGflops(g_threads);
+  std::printf("\n## Where the time goes: FLOPs per forward pass and the rate reached (%d threads; peak %.1f GFLOP/s =\n"
+              "%d cores x 32 FLOP/cycle x the highest clock in /proc/cpuinfo)\n",
+              g_threads, peak, g_threads);
+  for (const auto& [preset, blocks] : g_flops) {
+    const auto timed = g_blocks.find(preset);
+    std::printf("\n### %s preset\n\n| block | MFLOP (profiled) | MFLOP (CLSA kernels) | MFLOP | ms | GFLOP/s | %% of peak |\n"
+                "|---|---:|---:|---:|---:|---:|---:|\n", preset.c_str());
+    double total = 0, total_ms = 0;
+    for (const auto& b : blocks) {
+      double t = 0;
+      if (timed != g_blocks.end() && timed->second.blocks.count(b.block)) t = median(timed->second.blocks.at(b.block).ms);
+      total += b.total();
+      total_ms += t;
+      const double rate = t > 0 ? b.total() / (t * 1e6) : 0;
+      std::printf("| %s | %.1f | %.1f | %.1f | %.2f | %.2f | %.1f |\n", b.block.c_str(), b.profiled * 1e-6, b.clsa * 1e-6,
+                  b.total() * 1e-6, t, rate, peak > 0 ? 100 * rate / peak : 0.0);
+    }
+    const double rate = total_ms > 0 ? total / (total_ms * 1e6) : 0;
+    std::printf("| whole forward | | | %.1f | %.2f | %.2f | %.1f |\n", total * 1e-6, total_ms, rate,
+                peak > 0 ? 100 * rate / peak : 0.0);
+  }
+  if (!g_gemm.empty()) {
+    std::printf("\n| matrix product M x K x N | ms | GFLOP/s | %% of peak |\n|---|---:|---:|---:|\n");
+    for (const auto& mkn : kGemmSizes) {
+      const std::string key = std::to_string(mkn[0]) + "x" + std::to_string(mkn[1]) + "x" + std::to_string(mkn[2]);
+      if (!g_gemm.count(key)) continue;
+      const double t = median(g_gemm[key]), rate = 2.0 * mkn[0] * mkn[1] * mkn[2] / (t * 1e6);
+      std::printf("| %s | %.3f | %.2f | %.1f |\n", key.c_str(), t, rate, peak > 0 ? 100 * rate / peak : 0.0);
+    }
+  }
+  if (g_conv.count("channels_last")) {
+    const double t = median(g_conv["channels_last"]), rate = 2.0 * 32 * 32 * 9 * 64 * 2048 / (t * 1e6);
+    std::printf("| 3x3 convolution 32 -> 32 at 64 x 2048, channels_last (oneDNN) | %.3f | %.2f | %.1f |\n", t, rate,
+                peak > 0 ? 100 * rate / peak : 0.0);
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 std::string shape(const std::vector<int64_t>& s) {
   std::string out;
@@ -383,8 +481,18 @@ int main(int argc, char** argv) {
         ->Iterations(g_runs)
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
+    for (const std::string preset : {"cpu", "paper"})
+      benchmark::RegisterBenchmark(("flops/" + preset).c_str(), BM_Flops, preset)->Iterations(1)->Unit(benchmark::kMillisecond);
+    for (const auto& mkn : kGemmSizes)
+      benchmark::RegisterBenchmark(
+          ("gemm/" + std::to_string(mkn[0]) + "x" + std::to_string(mkn[1]) + "x" + std::to_string(mkn[2])).c_str(),
+          BM_Gemm, mkn)
+          ->Iterations(g_runs)
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
     if (bench_support::runBenchmarks(args) != 0) return 2;
     printTables();
+    printFlopTables();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_network: error: %s\n", e.what());
     return 1;

@@ -289,7 +289,7 @@ struct ImageCanvas::State {
   int width = 0, height = 0;
 };
 
-ImageCanvas::ImageCanvas(RgbImage& image) : state_(std::make_unique<State>()), image_(image) {
+ImageCanvas::ImageCanvas(RgbImage& image) : state_(std::make_unique<State>()) {
   if (image.width < 2 || image.height < 2) throw Error("ImageCanvas: empty image");
   state_->width = image.width, state_->height = image.height;
   requireDevice("memcairo");

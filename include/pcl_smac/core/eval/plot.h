@@ -74,7 +74,6 @@ class ImageCanvas {
  private:
   struct State;
   std::unique_ptr<State> state_;
-  RgbImage& image_;
 };
 
 }  // namespace pcl_smac
