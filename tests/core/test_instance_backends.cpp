@@ -368,6 +368,11 @@ TEST(MeanShift, ModesOfTwoGroups) {
   for (int i = 0; i < 10; ++i) EXPECT_EQ(labels[i], 0);  // the larger group is mode 0
   for (int i = 10; i < 14; ++i) EXPECT_EQ(labels[i], 1);
   EXPECT_THROW(meanShift(c, MeanShiftParams{0.0f, 300, 1}), Error);
+  // A bandwidth far below the coordinates' resolution: no mode holds a point, all noise.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr far(new pcl::PointCloud<pcl::PointXYZ>);
+  far->push_back(pcl::PointXYZ(5, 5, 0));
+  far->push_back(pcl::PointXYZ(6, 6, 0));
+  EXPECT_EQ(meanShift(far, MeanShiftParams{1e-30f, 300, 1}), (std::vector<int>{-1, -1}));
 }
 
 TEST(Voting, MajorityClassPerInstance) {

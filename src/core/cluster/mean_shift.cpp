@@ -73,6 +73,9 @@ std::vector<int> meanShift(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud
     }
     if (!near) kept.push_back(m.p);
   }
+  // No mode holds a point (a bandwidth below the coordinates' float resolution): all noise,
+  // rather than a search tree over no centres (which PCL refuses with a printed error).
+  if (kept.empty()) return std::vector<int>(n, -1);
   // Every point joins its nearest mode.
   pcl::PointCloud<pcl::PointXYZ>::Ptr centres(new pcl::PointCloud<pcl::PointXYZ>);
   centres->points.assign(kept.begin(), kept.end());

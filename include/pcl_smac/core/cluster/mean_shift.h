@@ -19,8 +19,8 @@ struct MeanShiftParams {
   int min_bin_freq = 1;      ///< Seeds only from bins with at least this many points.
 };
 
-/// Cluster of every point, 0..k-1 (modes by decreasing support). Empty input gives an
-/// empty result. Throws pcl_smac::Error for a non-positive bandwidth.
+/// Cluster of every point, 0..k-1 (modes by decreasing support); -1 (noise) for every
+/// point when no mode holds a point. Empty input gives an empty result. Throws pcl_smac::Error for a non-positive bandwidth.
 std::vector<int> meanShift(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                            const MeanShiftParams& params = MeanShiftParams());
 
