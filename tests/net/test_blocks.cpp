@@ -31,15 +31,17 @@ TEST(Blocks, ClsaFusedInferenceEqualsTheDifferentiableOps) {
   torch::manual_seed(3);
   for (const auto shape : {NeighbourhoodShape::Cross, NeighbourhoodShape::Diamond, NeighbourhoodShape::Square,
                            NeighbourhoodShape::SquareDilated})
-    for (const int kernel : {3, 5}) {
+    for (const int kernel : {3, 5})
+      // 5 x 9 pixels so that every neighbour of the 5 x 5 shapes leaves the image somewhere;
+      // 3 x 300 so that a row spans several of the kernel's column tiles, the last one partial.
+      for (const auto& [height, width] : {std::pair<int64_t, int64_t>{5, 9}, {3, 300}}) {
       ClsaConv clsa(6, 7, shape, kernel, 8);
       clsa->eval();
-      // Positions up to +-8 m (beyond the 3 m clamp), a third of the pixels empty, 2 scans;
-      // 5 x 9 pixels so that every neighbour of the 5 x 5 shapes leaves the image somewhere.
-      auto geometry = torch::randn({2, 5, 5, 9}) * 8.0;
-      geometry.select(1, 4).copy_((torch::rand({2, 5, 9}) > 0.33).to(torch::kFloat));
+      // Positions up to +-8 m (beyond the 3 m clamp), a third of the pixels empty, 2 scans.
+      auto geometry = torch::randn({2, 5, height, width}) * 8.0;
+      geometry.select(1, 4).copy_((torch::rand({2, height, width}) > 0.33).to(torch::kFloat));
       geometry = geometry.contiguous(kCL);
-      const auto x = randomCL({2, 6, 5, 9});
+      const auto x = randomCL({2, 6, height, width});
       const auto reference = clsa->forwardOps(x, geometry);
       torch::Tensor fused;
       {
@@ -49,7 +51,7 @@ TEST(Blocks, ClsaFusedInferenceEqualsTheDifferentiableOps) {
       ASSERT_EQ(fused.sizes(), reference.sizes());
       EXPECT_TRUE(fused.is_contiguous(kCL));
       EXPECT_LT((fused - reference).abs().max().item<float>(), 1e-5f)
-          << "shape " << static_cast<int>(shape) << " kernel " << kernel;
+          << "shape " << static_cast<int>(shape) << " kernel " << kernel << " width " << width;
       // And on plain NCHW tensors (the kernel makes the layouts it needs).
       torch::NoGradGuard no_grad;
       EXPECT_LT((clsa(x.contiguous(), geometry.contiguous()) - reference).abs().max().item<float>(), 1e-5f);

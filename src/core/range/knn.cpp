@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -50,6 +52,44 @@ void withThreads(int threads, const F& f) {
   arena.execute(f);
 }
 
+// Per pixel of the H x W image: 1 when every non-empty pixel of its S x S window in the
+// padded arrays (empty pixels have infinite range and never vote; the padding has range 0
+// and label 0) carries the pixel's own label. The vote of any point there returns that
+// label whatever the ranges, so the window's distances need not be computed. Min and max filters over the
+// window, a pass along the rows and one along the columns.
+std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, const std::vector<int>& label,
+                                              int H, int W, int S) {
+  const std::size_t Wp = static_cast<std::size_t>(W) + S - 1, Hp = static_cast<std::size_t>(H) + S - 1;
+  constexpr int kNone = std::numeric_limits<int>::max();
+  std::vector<int> row_lo(Hp * W), row_hi(Hp * W);
+  for (std::size_t r = 0; r < Hp; ++r) {
+    const float* rr = &range[r * Wp];
+    const int* ll = &label[r * Wp];
+    for (int c = 0; c < W; ++c) {
+      int lo = kNone, hi = -kNone;
+      for (int b = 0; b < S; ++b) {
+        const bool empty = rr[c + b] == std::numeric_limits<float>::infinity();
+        lo = std::min(lo, empty ? kNone : ll[c + b]);
+        hi = std::max(hi, empty ? -kNone : ll[c + b]);
+      }
+      row_lo[r * W + c] = lo;
+      row_hi[r * W + c] = hi;
+    }
+  }
+  std::vector<std::uint8_t> settled(static_cast<std::size_t>(H) * W);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      int lo = kNone, hi = -kNone;
+      for (int a = 0; a < S; ++a) {
+        lo = std::min(lo, row_lo[(r + a) * static_cast<std::size_t>(W) + c]);
+        hi = std::max(hi, row_hi[(r + a) * static_cast<std::size_t>(W) + c]);
+      }
+      const int own = label[(r + S / 2) * Wp + c + S / 2];
+      settled[static_cast<std::size_t>(r) * W + c] = lo == hi && lo == own;
+    }
+  return settled;
+}
+
 }  // namespace
 
 
@@ -84,8 +124,13 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
       label[dst + c] = pixel_labels[src + c];
     }
   }
+  const std::vector<std::uint8_t> settled = labelUniformWindows(range, label, H, W, S);
   std::vector<int> out(cloud.size(), 0);
-  withThreads(threads, [&] {
+  // The window size as a compile-time constant for the common sizes (SalsaNext 5, CENet 7),
+  // so that the per-point loops over it unroll; any other odd size runs the same code.
+  const auto vote = [&](auto fixed_size) {
+    constexpr int kFixed = decltype(fixed_size)::value;
+    const int S = kFixed > 0 ? kFixed : params.window;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), 4096), [&](const auto& points) {
       std::vector<float> d(static_cast<std::size_t>(S) * S), best_d(K);
       std::vector<int> lab(d.size()), best_l(K);
@@ -93,6 +138,10 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
       for (std::size_t i = points.begin(); i != points.end(); ++i) {
         const std::int32_t pix = image.point_pixel[i];
         if (pix < 0) continue;
+        if (settled[pix]) {  // every pixel that can vote carries the pixel's own label
+          out[i] = pixel_labels[pix];
+          continue;
+        }
         const std::size_t row = static_cast<std::size_t>(pix / W), col = static_cast<std::size_t>(pix % W);
         const auto& p = cloud[i];
         const float r_p = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
@@ -178,6 +227,14 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
         out[i] = best_votes > 0 ? best : own;
       }
     });
+  };
+  withThreads(threads, [&] {
+    if (params.window == 5)
+      vote(std::integral_constant<int, 5>());
+    else if (params.window == 7)
+      vote(std::integral_constant<int, 7>());
+    else
+      vote(std::integral_constant<int, 0>());
   });
   return out;
 }
