@@ -66,6 +66,34 @@ torch::Tensor ConvBnActImpl::forward(const torch::Tensor& x) {
   return relu_ ? torch::relu(y) : y;
 }
 
+torch::Tensor ConvBnActImpl::forwardConcatenated(const std::vector<torch::Tensor>& parts) {
+  if (!folded_weight_.defined() || is_training() || torch::GradMode::is_enabled()) {
+    std::vector<torch::Tensor> cl;
+    cl.reserve(parts.size());
+    for (const auto& p : parts) cl.push_back(p.contiguous(kChannelsLast));
+    return forward(torch::cat(cl, 1));
+  }
+  // A concatenation of channels_last tensors is a strided interleaving copy that costs
+  // about as much as the convolution it feeds; the convolutions of the parts cost the same
+  // multiply-adds as the one of the whole (docs/network.md, "Concatenations").
+  int64_t channels = 0;
+  for (const auto& p : parts) channels += p.size(1);
+  if (channels != folded_weight_.size(1))
+    throw Error("ConvBnAct: the parts have " + std::to_string(channels) + " channels, the convolution takes " +
+                std::to_string(folded_weight_.size(1)));
+  torch::Tensor y;
+  int64_t first = 0;
+  for (const auto& p : parts) {
+    const int64_t c = p.size(1);
+    const auto w = folded_weight_.narrow(1, first, c).contiguous(kChannelsLast);
+    first += c;
+    auto part = torch::conv2d(p.contiguous(kChannelsLast), w, y.defined() ? torch::Tensor() : folded_bias_,
+                              {stride_, stride_}, {padding_, padding_}, {dilation_, dilation_});
+    y = y.defined() ? y.add_(part) : part;
+  }
+  return relu_ ? torch::relu_(y) : y;
+}
+
 void ConvBnActImpl::foldBatchNorm() {
   torch::NoGradGuard no_grad;
   const auto scale = bn_->weight / torch::sqrt(bn_->running_var + bn_->options.eps());
@@ -217,7 +245,7 @@ torch::Tensor CrossBlockImpl::forward(const torch::Tensor& input) {
   const auto f1 = torch::relu(b1 + up);
   const auto f2 = torch::relu(b2 + up);
   const auto f3 = resizeTo(torch::relu(b3 + down.contiguous(kChannelsLast)), H, W);
-  return reduce_(torch::cat({f1, f2, f3}, 1)) + x;
+  return reduce_->forwardConcatenated({f1, f2, f3}) + x;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -238,7 +266,7 @@ UpBlockImpl::UpBlockImpl(int in, int skip, int out) {
 
 torch::Tensor UpBlockImpl::forward(const torch::Tensor& x, const torch::Tensor& skip) {
   const auto up = resizeTo(x, skip.size(2), skip.size(3));
-  return conv_(torch::cat({up, skip.contiguous(kChannelsLast)}, 1));
+  return conv_->forwardConcatenated({up, skip});
 }
 
 }  // namespace pcl_smac::net

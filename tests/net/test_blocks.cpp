@@ -295,3 +295,24 @@ TEST(Blocks, FoldedBatchNormLeavesTrainingAndGradientsAlone) {
   folded->unfoldBatchNorm();
   EXPECT_FALSE(folded->folded());
 }
+
+TEST(Blocks, FoldedConvolutionOfPartsEqualsTheConvolutionOfTheirConcatenation) {
+  torch::manual_seed(5);
+  for (const bool relu : {true, false}) {
+    ConvBnAct conv(12, 7, 3, 1, 2, relu);
+    randomiseBatchNorm(*conv);
+    conv->eval();
+    const auto a = randomCL({2, 5, 9, 30}), b = randomCL({2, 4, 9, 30}), c = torch::randn({2, 3, 9, 30});  // c NCHW
+    torch::NoGradGuard ng;
+    const auto reference = conv(torch::cat({a, b, c.contiguous(kCL)}, 1));
+    EXPECT_TRUE(torch::equal(conv->forwardConcatenated({a, b, c}), reference));  // unfolded: the concatenation
+    conv->foldBatchNorm();
+    const auto split = conv->forwardConcatenated({a, b, c});
+    EXPECT_LT((split - reference).abs().max().item<float>(), 1e-4f) << "relu " << relu;
+    EXPECT_TRUE(split.is_contiguous(kCL));
+    if (relu) {
+      EXPECT_GE(split.min().item<float>(), 0.0f);
+    }
+    EXPECT_THROW(conv->forwardConcatenated({a, b}), pcl_smac::Error);  // 9 channels for a 12-channel convolution
+  }
+}

@@ -24,6 +24,10 @@ class ConvBnActImpl : public torch::nn::Module {
  public:
   ConvBnActImpl(int in, int out, int kernel, int stride = 1, int dilation = 1, bool relu = true);
   torch::Tensor forward(const torch::Tensor& x);
+  /// forward() of the parts concatenated along the channels. Folded (inference), it is the
+  /// sum of one convolution per part with that part's slice of the weights, so the
+  /// concatenated tensor is never built; otherwise it concatenates and calls forward().
+  torch::Tensor forwardConcatenated(const std::vector<torch::Tensor>& parts);
   /// Folds the BatchNorm's running statistics and affine parameters into a copy of the
   /// convolution's weights and a bias (channels_last), used by forward() in eval mode
   /// without gradients only; training and eval with gradients keep the two layers. The copy
