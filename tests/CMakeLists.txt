@@ -32,6 +32,8 @@ pcl_smac_test_folder(net LIBS pcl_smac_train pcl_smac_sim)
 # and do not optimise the test code itself (the work is in LibTorch and the libraries).
 target_precompile_headers(pcl_smac_net_tests PRIVATE <torch/torch.h> <gtest/gtest.h>)
 target_compile_options(pcl_smac_net_tests PRIVATE -O0)
+# Tests of the network library's internals include its private headers.
+target_include_directories(pcl_smac_net_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/net)
 # The data-parallel training test runs smac_train processes.
 target_compile_definitions(pcl_smac_net_tests PRIVATE PCL_SMAC_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
 pcl_smac_test_folder(pcl LIBS pcl_smac_facade)

@@ -9,6 +9,20 @@
 
 #include "pcl_smac/core/error.h"
 
+// The kernel's instruction-set clones need ifunc resolution at load time, which the
+// sanitizers' run-time (itself set up at load time) does not support: no clones there.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define PCL_SMAC_CLSA_CLONES 1
+#endif
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#undef PCL_SMAC_CLSA_CLONES
+#endif
+#endif
+#ifndef PCL_SMAC_CLSA_CLONES
+#define PCL_SMAC_CLSA_CLONES 0
+#endif
+
 namespace pcl_smac::net::detail {
 namespace {
 
@@ -77,7 +91,7 @@ struct TileBuffers {
 /// Columns [w_begin, w_begin + tw) of image row h of scan b. Built for AVX2 + FMA as well as
 /// for the baseline instruction set, the one the CPU has chosen at load time (target_clones),
 /// so the library runs on any x86-64 and uses the wide units where they exist.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if PCL_SMAC_CLSA_CLONES
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 void attendTile(const AttendProblem& p, int64_t b, int64_t h, int64_t w_begin, int64_t tw, TileBuffers& buf) {

@@ -19,7 +19,11 @@ namespace pcl_smac::net {
 struct NetInferenceOptions {
   bool fold_batchnorm = true;  ///< BatchNorm folded into the convolutions at construction
   bool inference_mode = true;  ///< c10::InferenceMode instead of NoGradGuard
-  static NetInferenceOptions reference() { return {false, false}; }
+  /// At construction, tell glibc's malloc to keep freed activation-sized blocks for reuse
+  /// instead of returning them to the system (process-wide, once; see docs/network.md,
+  /// "Memory reuse"). Once any backend of the process has done so, it holds for all.
+  bool keep_freed_memory = true;
+  static NetInferenceOptions reference() { return {false, false, false}; }
 };
 
 /// SmacNet behind SemanticBackend: predict() runs the network on a range image

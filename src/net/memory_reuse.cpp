@@ -1,0 +1,20 @@
+// glibc malloc settings for the network's activations (see memory_reuse.h).
+#include "memory_reuse.h"
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace pcl_smac::net::detail {
+
+bool keepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  // A static's initialiser runs once even with several threads constructing backends.
+  static const bool applied = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1;
+  return applied;
+#else
+  return false;
+#endif
+}
+
+}  // namespace pcl_smac::net::detail
