@@ -65,7 +65,7 @@ TEST(SmacInferMemory, BatchesShrinkToFitAndAScanThatCannotFitIsRefused) {
   writeDataset(data, 3);
   const auto infer = [&](const std::string& out, const std::string& batch, const std::string& mb) {
     return runTool(kInfer, {"--dataset", data, "--output", dir.file(out), "--model", model, "--threads", "1",
-                            "--batch", batch, "--max-memory-mb", mb});
+                            "--workers", "1", "--batch", batch, "--max-memory-mb", mb});
   };
 
   const auto single = infer("pred1", "1", "0");
@@ -100,4 +100,39 @@ TEST(SmacInferMemory, BatchesShrinkToFitAndAScanThatCannotFitIsRefused) {
   EXPECT_NE(none.output.find("scan of 4000 points needs about"), std::string::npos) << none.output;
   EXPECT_NE(none.output.find("--max-memory-mb"), std::string::npos) << none.output;
   EXPECT_EQ(predictionCount(dir.file("pred0")), 0u);
+}
+
+// --workers 2 segments two scans at once, each worker with its own pipeline: the same
+// labels as one worker; and the memory plan counts a batch per worker (room for one and a
+// half scans: one worker).
+TEST(SmacInferMemory, WorkersLabelAsOneWorkerDoesAndShareTheMemoryBudget) {
+  if (!fs::exists(kTrain) || !fs::exists(kInfer)) GTEST_SKIP() << "smac_train or smac_infer is not built";
+  ScratchDir dir;
+  const auto t = runTool(kTrain, {"--out", dir.file("model"), "--steps", "1", "--batch", "1", "--crop", "64",
+                                  "--sensor", "vlp16", "--width", "4", "--threads", "1", "--val-scans", "0",
+                                  "--warmup", "0", "--validate-every", "0"});
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const std::string model = dir.file("model/final.smac"), data = dir.file("data");
+  writeDataset(data, 4);
+  const auto infer = [&](const std::string& out, const std::string& workers, const std::string& mb) {
+    return runTool(kInfer, {"--dataset", data, "--output", dir.file(out), "--model", model, "--threads", "1",
+                            "--workers", workers, "--max-memory-mb", mb});
+  };
+  const auto one = infer("pred1", "1", "0");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_NE(one.output.find("1 worker(s), 1 thread(s) each"), std::string::npos) << one.output;
+  const auto two = infer("pred2", "2", "0");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_NE(two.output.find("2 worker(s), 1 thread(s) each"), std::string::npos) << two.output;
+  EXPECT_NE(two.output.find("cores busy"), std::string::npos) << two.output;
+  for (const std::string name : {"000000", "000001", "000002", "000003"})
+    EXPECT_EQ(pcl_smac::readLabels(pcl_smac::predictionPath(dir.file("pred1"), 8, name)),
+              pcl_smac::readLabels(pcl_smac::predictionPath(dir.file("pred2"), 8, name)))
+        << name;
+  const double per_scan = estimatedMbPerScan(one.output);
+  ASSERT_GT(per_scan, 2.0) << one.output;
+  const auto tight = infer("pred3", "2", std::to_string(static_cast<long>(std::ceil(1.5 * per_scan))));
+  ASSERT_EQ(tight.exit_code, 0) << tight.output;
+  EXPECT_NE(tight.output.find("1 worker(s)"), std::string::npos) << tight.output;
+  EXPECT_EQ(predictionCount(dir.file("pred3")), 4u);
 }
