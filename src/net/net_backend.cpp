@@ -175,7 +175,11 @@ void NetBackend::setNumberOfThreads(int threads) {
   // LibTorch's count is process-wide; setting it is not free (OpenMP, MKL and pthreadpool are
   // told), so only when it changes.
   if (torch::get_num_threads() != n) torch::set_num_threads(n);
-  setBlasThreads(n);
+  // OpenBLAS on one thread whatever the count: at inference it serves only small matrix
+  // products (the SMA head's MLP over the occupied cells), and its idle workers busy-wait
+  // after each product, taking a core from the KNN vote that follows (docs/network.md,
+  // "Thread count").
+  setBlasThreads(1);
 }
 
 std::unique_ptr<SemanticBackend> loadModel(const std::string& path) {
