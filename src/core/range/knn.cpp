@@ -183,10 +183,11 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
             }
         } else {
           // The K smallest distances, sorted (insertion; strict <, so the first of equal
-          // distances stays).
+          // distances stays). More than K lie within the cutoff, so the K nearest are among
+          // them: the others are not candidates.
           for (int k = 0; k < S * S; ++k) {
             const float v = d[k];
-            if (n == K && !(v < best_d[K - 1])) continue;
+            if (!(v <= cutoff) || (n == K && !(v < best_d[K - 1]))) continue;
             int j = n < K ? n++ : K - 1;
             for (; j > 0 && v < best_d[j - 1]; --j) {
               best_d[j] = best_d[j - 1];
