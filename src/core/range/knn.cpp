@@ -62,7 +62,7 @@ std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, c
   const std::size_t Wp = static_cast<std::size_t>(W) + S - 1, Hp = static_cast<std::size_t>(H) + S - 1;
   constexpr int kNone = std::numeric_limits<int>::max();
   std::vector<int> row_lo(Hp * W), row_hi(Hp * W);
-  for (std::size_t r = 0; r < Hp; ++r) {
+  tbb::parallel_for(std::size_t{0}, Hp, [&](std::size_t r) {
     const float* rr = &range[r * Wp];
     const int* ll = &label[r * Wp];
     for (int c = 0; c < W; ++c) {
@@ -75,9 +75,9 @@ std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, c
       row_lo[r * W + c] = lo;
       row_hi[r * W + c] = hi;
     }
-  }
+  });
   std::vector<std::uint8_t> settled(static_cast<std::size_t>(H) * W);
-  for (int r = 0; r < H; ++r)
+  tbb::parallel_for(0, H, [&](int r) {
     for (int c = 0; c < W; ++c) {
       int lo = kNone, hi = -kNone;
       for (int a = 0; a < S; ++a) {
@@ -87,6 +87,7 @@ std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, c
       const int own = label[(r + S / 2) * Wp + c + S / 2];
       settled[static_cast<std::size_t>(r) * W + c] = lo == hi && lo == own;
     }
+  });
   return settled;
 }
 
@@ -124,7 +125,7 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
       label[dst + c] = pixel_labels[src + c];
     }
   }
-  const std::vector<std::uint8_t> settled = labelUniformWindows(range, label, H, W, S);
+  std::vector<std::uint8_t> settled;
   std::vector<int> out(cloud.size(), 0);
   // The window size as a compile-time constant for the common sizes (SalsaNext 5, CENet 7),
   // so that the per-point loops over it unroll; any other odd size runs the same code.
@@ -230,6 +231,7 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
     });
   };
   withThreads(threads, [&] {
+    settled = labelUniformWindows(range, label, H, W, S);
     if (params.window == 5)
       vote(std::integral_constant<int, 5>());
     else if (params.window == 7)
