@@ -46,6 +46,16 @@ double estimatedMbPerScan(const std::string& output) {
   return std::regex_search(output, m, re) ? std::stod(m[1]) : -1;
 }
 
+// A one-step VLP-16 model of width 4 in dir/model: its path, or "" (with a test failure) when
+// smac_train fails.
+std::string trainTinyModel(ScratchDir& dir) {
+  const auto t = runTool(kTrain, {"--out", dir.file("model"), "--steps", "1", "--batch", "1", "--crop", "64",
+                                  "--sensor", "vlp16", "--width", "4", "--threads", "1", "--val-scans", "0",
+                                  "--warmup", "0", "--validate-every", "0"});
+  EXPECT_EQ(t.exit_code, 0) << t.output;
+  return t.exit_code == 0 ? dir.file("model/final.smac") : std::string();
+}
+
 std::size_t predictionCount(const std::string& root) {
   const std::string dir = root + "/sequences/08/predictions";
   if (!fs::exists(dir)) return 0;
@@ -57,11 +67,8 @@ std::size_t predictionCount(const std::string& root) {
 TEST(SmacInferMemory, BatchesShrinkToFitAndAScanThatCannotFitIsRefused) {
   if (!fs::exists(kTrain) || !fs::exists(kInfer)) GTEST_SKIP() << "smac_train or smac_infer is not built";
   ScratchDir dir;
-  const auto t = runTool(kTrain, {"--out", dir.file("model"), "--steps", "1", "--batch", "1", "--crop", "64",
-                                  "--sensor", "vlp16", "--width", "4", "--threads", "1", "--val-scans", "0",
-                                  "--warmup", "0", "--validate-every", "0"});
-  ASSERT_EQ(t.exit_code, 0) << t.output;
-  const std::string model = dir.file("model/final.smac"), data = dir.file("data");
+  const std::string model = trainTinyModel(dir), data = dir.file("data");
+  ASSERT_FALSE(model.empty());
   writeDataset(data, 3);
   const auto infer = [&](const std::string& out, const std::string& batch, const std::string& mb) {
     return runTool(kInfer, {"--dataset", data, "--output", dir.file(out), "--model", model, "--threads", "1",
@@ -108,11 +115,8 @@ TEST(SmacInferMemory, BatchesShrinkToFitAndAScanThatCannotFitIsRefused) {
 TEST(SmacInferMemory, WorkersLabelAsOneWorkerDoesAndShareTheMemoryBudget) {
   if (!fs::exists(kTrain) || !fs::exists(kInfer)) GTEST_SKIP() << "smac_train or smac_infer is not built";
   ScratchDir dir;
-  const auto t = runTool(kTrain, {"--out", dir.file("model"), "--steps", "1", "--batch", "1", "--crop", "64",
-                                  "--sensor", "vlp16", "--width", "4", "--threads", "1", "--val-scans", "0",
-                                  "--warmup", "0", "--validate-every", "0"});
-  ASSERT_EQ(t.exit_code, 0) << t.output;
-  const std::string model = dir.file("model/final.smac"), data = dir.file("data");
+  const std::string model = trainTinyModel(dir), data = dir.file("data");
+  ASSERT_FALSE(model.empty());
   writeDataset(data, 4);
   const auto infer = [&](const std::string& out, const std::string& workers, const std::string& mb) {
     return runTool(kInfer, {"--dataset", data, "--output", dir.file(out), "--model", model, "--threads", "1",
