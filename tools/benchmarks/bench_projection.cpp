@@ -3,6 +3,7 @@
 // the same size. Baseline in the same process: the plain pixel lookup.
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -68,27 +69,19 @@ void BM_Knn(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(knnLabelTransfer(img, scan(), labels, 20, p));
 }
 
-// The KNN vote and its reference implementation alternately in each iteration (same load),
-// with 60 joint (class, instance) labels in regions; window and k 5 (SalsaNext) or
-// 7 (CENet); the fast path on state.range(1) threads. Counters: medians and their ratio.
-void BM_KnnVsReference(benchmark::State& state) {
-  const RangeImage img = RangeProjection(SensorParams::hdl64()).project(scan());
-  std::vector<int> labels(img.pixelCount(), 0);
-  // Regions of 8 x 16 pixels, as a scan's (class, instance) labels form regions.
-  for (std::size_t p = 0; p < labels.size(); ++p)
-    labels[p] = img.pixel_point[p] >= 0 ? 1 + static_cast<int>((p / img.width / 8) * 7 + (p % img.width) / 16) % 59 : 0;
-  KnnParams p;
-  p.k = p.window = static_cast<int>(state.range(0));
-  p.cutoff = p.k == 5 ? 1.0f : 2.0f;
-  const int threads = static_cast<int>(state.range(1));
+// The KNN vote and its reference implementation alternately in each iteration (same load);
+// the fast path on `threads` threads. Counters: medians and their ratio, and whether every
+// iteration gave the same labels.
+void compareWithReference(benchmark::State& state, const RangeImage& img, const std::vector<int>& labels,
+                          int num_labels, const KnnParams& p, int threads) {
   std::vector<double> fast, reference;
   bool same = true;
   using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    const auto a = knnLabelTransferReference(img, scan(), labels, 60, p);
+    const auto a = knnLabelTransferReference(img, scan(), labels, num_labels, p);
     const auto t1 = Clock::now();
-    const auto b = knnLabelTransfer(img, scan(), labels, 60, p, threads);
+    const auto b = knnLabelTransfer(img, scan(), labels, num_labels, p, threads);
     const auto t2 = Clock::now();
     reference.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     fast.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
@@ -99,6 +92,43 @@ void BM_KnnVsReference(benchmark::State& state) {
   state.counters["reference_ms"] = bench_support::median(reference);
   state.counters["speed_up"] = bench_support::median(reference) / bench_support::median(fast);
   state.counters["same_labels"] = same ? 1 : 0;
+}
+
+KnnParams knnParams(int size) {
+  KnnParams p;
+  p.k = p.window = size;
+  p.cutoff = size == 5 ? 1.0f : 2.0f;
+  return p;
+}
+
+// With 60 joint (class, instance) labels in regions of 8 x 16 pixels, whatever the ranges;
+// window and k 5 (SalsaNext) or 7 (CENet).
+void BM_KnnVsReference(benchmark::State& state) {
+  const RangeImage img = RangeProjection(SensorParams::hdl64()).project(scan());
+  std::vector<int> labels(img.pixelCount(), 0);
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    labels[p] = img.pixel_point[p] >= 0 ? 1 + static_cast<int>((p / img.width / 8) * 7 + (p % img.width) / 16) % 59 : 0;
+  compareWithReference(state, img, labels, 60, knnParams(static_cast<int>(state.range(0))),
+                       static_cast<int>(state.range(1)));
+}
+
+// With the real frame's own labels: each pixel takes the joint id of its winner point's
+// (class, instance) label, as the pipeline votes on a prediction's. Needs ../shared/data.
+void BM_KnnVsReferenceGroundTruth(benchmark::State& state) {
+  const std::string path = std::string(PCL_SMAC_SHARED_DATA) + "/semantickitti/sequences/00/labels/000000.label";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("needs ../shared/data (the real frame's labels)");
+    return;
+  }
+  const std::vector<std::uint32_t> truth = readLabels(path, static_cast<long long>(scan().size()));
+  const RangeImage img = RangeProjection(SensorParams::hdl64()).project(scan());
+  std::map<std::uint32_t, int> ids;
+  std::vector<int> labels(img.pixelCount(), 0);
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    if (img.pixel_point[p] >= 0)
+      labels[p] = ids.emplace(truth[img.pixel_point[p]], static_cast<int>(ids.size()) + 1).first->second;
+  compareWithReference(state, img, labels, static_cast<int>(ids.size()) + 1,
+                       knnParams(static_cast<int>(state.range(0))), static_cast<int>(state.range(1)));
 }
 
 void BM_ProjectionPlusKnn(benchmark::State& state) {
@@ -116,5 +146,6 @@ BENCHMARK(BM_Projection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PixelLookup)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Knn)->Arg(5)->Arg(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KnnVsReference)->Args({5, 1})->Args({5, 2})->Args({7, 1})->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KnnVsReferenceGroundTruth)->Args({5, 1})->Args({5, 2})->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProjectionPlusKnn)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -164,14 +164,20 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
         // Only the neighbours within the cutoff can vote. When they all carry the point's
         // own label (most points, inside a region), that label is the outcome whichever k
         // are nearest; when at most k are within it, they are all among the k nearest.
-        int within = 0;
-        bool uniform = true;
+        int within = 0, mismatched = 0;  // counts, without branches, so that the loop vectorises
         for (int k = 0; k < S * S; ++k) {
-          const bool in = d[k] <= cutoff;
+          const int in = d[k] <= cutoff;
           within += in;
-          uniform = uniform && (!in || lab[k] == own);
+          mismatched += in & (lab[k] != own);
         }
-        if (uniform) {
+        if (mismatched == 0) {
+          out[i] = own;
+          continue;
+        }
+        // More than K within the cutoff, of which fewer than half of K carry another label:
+        // whichever K are nearest, more than half of them vote for the pixel's own class
+        // (if it votes at all), so the selection need not be made.
+        if (within > K && own >= 1 && own < C && 2 * mismatched < K) {
           out[i] = own;
           continue;
         }
