@@ -9,15 +9,12 @@
 
 #include "pcl_smac/core/error.h"
 
-// The kernel's instruction-set clones need ifunc resolution at load time, which the
-// sanitizers' run-time (itself set up at load time) does not support: no clones there.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+// The kernel's instruction-set clones: GCC's target_clones on x86-64 (clang names the
+// targets otherwise). They need ifunc resolution at load time, which the sanitizers'
+// run-time (itself set up at load time) does not support: no clones there.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
 #define PCL_SMAC_CLSA_CLONES 1
-#endif
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-#undef PCL_SMAC_CLSA_CLONES
-#endif
 #endif
 #ifndef PCL_SMAC_CLSA_CLONES
 #define PCL_SMAC_CLSA_CLONES 0
