@@ -1,7 +1,6 @@
 #include "pcl_smac/net/net_backend.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <optional>
 
@@ -160,12 +159,18 @@ namespace {
 
 // OpenBLAS (Debian's BLAS for LibTorch's matrix products, libopenblas0-pthread) runs its own
 // thread pool, sized from the cores it sees at start, which torch::set_num_threads does not
-// reach. Its setter is looked up at run time, so any other BLAS works unchanged.
-void setBlasThreads(int n) {
+// reach. At inference it serves only small matrix products (the SMA head's MLP over the
+// occupied cells), and its idle workers busy-wait after each product, taking a core from the
+// KNN vote that follows (docs/network.md, "Thread count"): one thread, set once per process.
+// Its setter is looked up at run time, so any other BLAS works unchanged.
+void useOneBlasThread() {
   using SetThreads = void (*)(int);
-  static const auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-  static std::atomic<int> current{-1};  // the count last set; facades in threads call this too
-  if (set && current.exchange(n) != n) set(n);
+  static const bool done = [] {
+    const auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    if (set) set(1);
+    return true;
+  }();
+  (void)done;
 }
 
 }  // namespace
@@ -175,11 +180,7 @@ void NetBackend::setNumberOfThreads(int threads) {
   // LibTorch's count is process-wide; setting it is not free (OpenMP, MKL and pthreadpool are
   // told), so only when it changes.
   if (torch::get_num_threads() != n) torch::set_num_threads(n);
-  // OpenBLAS on one thread whatever the count: at inference it serves only small matrix
-  // products (the SMA head's MLP over the occupied cells), and its idle workers busy-wait
-  // after each product, taking a core from the KNN vote that follows (docs/network.md,
-  // "Thread count").
-  setBlasThreads(1);
+  useOneBlasThread();
 }
 
 std::unique_ptr<SemanticBackend> loadModel(const std::string& path) {

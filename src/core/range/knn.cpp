@@ -55,8 +55,8 @@ void withThreads(int threads, const F& f) {
 // Per pixel of the H x W image: 1 when every non-empty pixel of its S x S window in the
 // padded arrays (empty pixels have infinite range and never vote; the padding has range 0
 // and label 0) carries the pixel's own label. The vote of any point there returns that
-// label whatever the ranges, so the window's distances need not be computed. Min and max filters over the
-// window, a pass along the rows and one along the columns.
+// label whatever the ranges, so the window's distances need not be computed. Min and max
+// filters over the window, a pass along the rows and one along the columns.
 std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, const std::vector<int>& label,
                                               int H, int W, int S) {
   const std::size_t Wp = static_cast<std::size_t>(W) + S - 1, Hp = static_cast<std::size_t>(H) + S - 1;
