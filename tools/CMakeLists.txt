@@ -35,13 +35,14 @@ if(PCL_SMAC_WITH_SIM)
 endif()
 
 # The network: scoring a model (on simulated scans too when the simulator is built),
-# AdaBN adaptation, training charts; training itself and the input-swap study need both.
+# a model file's description (and its sensor restamped), AdaBN adaptation, training charts; training itself and the input-swap study need both.
 if(PCL_SMAC_WITH_NET)
   pcl_smac_tool(smac_score_model SOURCES smac_score_model.cpp LIBS pcl_smac_net)
   if(PCL_SMAC_WITH_SIM)
     target_link_libraries(smac_score_model PRIVATE pcl_smac_sim)
     target_compile_definitions(smac_score_model PRIVATE PCL_SMAC_HAVE_SIM=1)
   endif()
+  pcl_smac_tool(smac_model_info SOURCES smac_model_info.cpp LIBS pcl_smac_net)
   pcl_smac_tool(smac_adapt_bn SOURCES smac_adapt_bn.cpp LIBS pcl_smac_train)
   pcl_smac_tool(smac_plot_training SOURCES smac_plot_training.cpp LIBS pcl_smac_train)
 endif()

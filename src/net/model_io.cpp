@@ -10,6 +10,7 @@
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/read_file.h"
 #include "header_fields.h"
+#include "sensor_header_fields.h"
 
 namespace pcl_smac::net {
 namespace {
@@ -81,12 +82,7 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   h << "clsa_shape " << toString(c.clsa_shape) << "\n";
   h << "clsa_hidden " << c.clsa_hidden << "\n";
   h << "sma_hidden " << c.sma_hidden << "\n";
-  h << "sensor_name " << (info.sensor.name.empty() ? "custom" : info.sensor.name) << "\n";
-  h << "sensor_height " << info.sensor.height << "\n";
-  h << "sensor_width " << info.sensor.width << "\n";
-  h << "sensor_fov_up_deg " << info.sensor.fov_up_deg << "\n";
-  h << "sensor_fov_down_deg " << info.sensor.fov_down_deg << "\n";
-  h << "sensor_intensity_scale " << info.sensor.intensity_scale << "\n";
+  detail::writeSensorFields(h, info.sensor);
   double mean[5], stdv[5];
   for (int i = 0; i < 5; ++i) mean[i] = info.normalization.mean[i], stdv[i] = info.normalization.std[i];
   h << "norm_mean " << joinDoubles(mean, 5) << "\n";
@@ -152,19 +148,7 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     c.clsa_hidden = parseNumber<int>(kv, "clsa_hidden", source);
     c.sma_hidden = parseNumber<int>(kv, "sma_hidden", source);
     c.validate();
-    info.sensor = SensorParams::hdl64();
-    const std::string sname = kv["sensor_name"];
-    try {
-      info.sensor = SensorParams::preset(sname);
-    } catch (const Error&) {
-      info.sensor.name = sname;
-    }
-    info.sensor.height = parseNumber<int>(kv, "sensor_height", source);
-    info.sensor.width = parseNumber<int>(kv, "sensor_width", source);
-    info.sensor.fov_up_deg = parseNumber<double>(kv, "sensor_fov_up_deg", source);
-    info.sensor.fov_down_deg = parseNumber<double>(kv, "sensor_fov_down_deg", source);
-    info.sensor.intensity_scale = parseNumber<double>(kv, "sensor_intensity_scale", source);
-    info.sensor.validate();
+    info.sensor = detail::readSensorFields(kv, source);
     const auto mean = parseFloats(kv, 5, "norm_mean", source);
     const auto stdv = parseFloats(kv, 5, "norm_std", source);
     for (int i = 0; i < 5; ++i) {

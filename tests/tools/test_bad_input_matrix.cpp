@@ -550,6 +550,35 @@ std::optional<Invocation> smacScoreModel(Case c, const Inputs& in, const std::st
   return std::nullopt;
 }
 
+std::optional<Invocation> smacModelInfo(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
+  if (c == Case::WrongLengthLabels || c == Case::NanInfCoordinates || c == Case::TenMillionPoints) {
+    why = "reads a model file only (no scan, no labels)";
+    return std::nullopt;
+  }
+  const std::string model = in.model();
+  if (model.empty()) {
+    why = "needs a model file, made with smac_train, which is not built";
+    return std::nullopt;
+  }
+  const auto restamp = [&](const std::string& m, const std::string& o) {
+    return std::vector<std::string>{m, "--sensor", "hdl64-spec", "--out", o};
+  };
+  const std::string copy = out + "/copy.smac";
+  switch (c) {
+    case Case::MissingFile: return Invocation{restamp(in.file("no_such.smac"), copy), "", {{"no_such.smac"}, {"cannot open"}}};
+    case Case::EmptyFile: return Invocation{restamp(in.file("empty.smac"), copy), "", {{"empty.smac"}, {"empty model file"}}};
+    case Case::TruncatedFile:
+      return Invocation{restamp(in.file("truncated.smac"), copy), "", {{"truncated.smac"}, {"truncated"}}};
+    case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
+    case Case::OutputEqualsInput: return Invocation{restamp(model, model), "", {{"overwrite"}}};
+    case Case::FullDisk: return Invocation{restamp(model, copy), "ulimit -f 1; ", {{"copy.smac"}, {"disk full", "too large"}}};
+    default: break;
+  }
+  why = "unknown case";
+  return std::nullopt;
+}
+
 std::optional<Invocation> benchNetwork(Case c, const Inputs& in, const std::string&, std::string& why) {
   // Its one user file is the model (--model=PATH), read when the cpu pipeline benchmark starts.
   const auto with = [&](const std::string& model) {
@@ -659,6 +688,7 @@ const std::vector<ToolSpec>& tools() {
       {"bench_network", "benchmarks", benchNetwork},
       {"smac_train", "", smacTrain},
       {"smac_score_model", "", smacScoreModel},
+      {"smac_model_info", "", smacModelInfo},
       {"smac_infer", "", smacInfer},
       {"smac_segment", "", smacSegment},
       {"smac_drop_in", "../examples", smacDropIn},
