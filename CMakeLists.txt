@@ -33,6 +33,9 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(TBB REQUIRED)
+# OpenMP: the core's parallel loops (the KNN vote) run on the runtime LibTorch uses. Optional:
+# clang builds without libomp (the fuzz and TSan builds) run those loops on one thread.
+find_package(OpenMP COMPONENTS CXX)
 find_package(Threads REQUIRED)
 if(PCL_SMAC_WITH_SIM)
   find_package(embree 3 REQUIRED)

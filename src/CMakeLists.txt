@@ -46,7 +46,7 @@ pcl_smac_library(pcl_smac_core core
     core/io/limits.cpp core/io/dataset.cpp core/io/data_paths.cpp core/io/yaml_fields.cpp
   PUBLIC_LIBS pcl_common pcl_io pcl_kdtree pcl_search pcl_filters pcl_segmentation Eigen3::Eigen
               Threads::Threads
-  PRIVATE_LIBS yaml-cpp TBB::tbb PkgConfig::PLPLOT)
+  PRIVATE_LIBS yaml-cpp PkgConfig::PLPLOT $<TARGET_NAME_IF_EXISTS:OpenMP::OpenMP_CXX>)
 # The core's private headers are included as "core/<stage>/<name>.h" from src/.
 target_include_directories(pcl_smac_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pcl_smac_core PRIVATE

@@ -6,11 +6,8 @@
 #include <limits>
 #include <type_traits>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/pipeline/threads.h"
 
 namespace pcl_smac {
 namespace {
@@ -41,16 +38,10 @@ void checkKnnInput(const RangeImage& image, const Cloud& cloud, const std::vecto
   if (num_classes < 2) throw Error("knnLabelTransfer: need at least 2 classes");
 }
 
-// Runs f() with at most `threads` TBB workers (0 = TBB's default, every core).
-template <typename F>
-void withThreads(int threads, const F& f) {
-  if (threads <= 0) {
-    f();
-    return;
-  }
-  tbb::task_arena arena(threads);
-  arena.execute(f);
-}
+// The loops run on OpenMP threads, the runtime LibTorch's CPU kernels use: the vote starts
+// right after the network, whose worker threads are still spinning in their barrier and take
+// the work at once (TBB workers had to wake while those threads held the cores).
+int threadCount(int threads) { return threads > 0 ? threads : availableCores(); }
 
 // Per pixel of the H x W image: 1 when every non-empty pixel of its S x S window in the
 // padded arrays (empty pixels have infinite range and never vote; the padding has range 0
@@ -58,11 +49,12 @@ void withThreads(int threads, const F& f) {
 // label whatever the ranges, so the window's distances need not be computed. Min and max
 // filters over the window, a pass along the rows and one along the columns.
 std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, const std::vector<int>& label,
-                                              int H, int W, int S) {
+                                              int H, int W, int S, int threads) {
   const std::size_t Wp = static_cast<std::size_t>(W) + S - 1, Hp = static_cast<std::size_t>(H) + S - 1;
   constexpr int kNone = std::numeric_limits<int>::max();
   std::vector<int> row_lo(Hp * W), row_hi(Hp * W);
-  tbb::parallel_for(std::size_t{0}, Hp, [&](std::size_t r) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::size_t r = 0; r < Hp; ++r) {
     const float* rr = &range[r * Wp];
     const int* ll = &label[r * Wp];
     for (int c = 0; c < W; ++c) {
@@ -75,9 +67,10 @@ std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, c
       row_lo[r * W + c] = lo;
       row_hi[r * W + c] = hi;
     }
-  });
+  }
   std::vector<std::uint8_t> settled(static_cast<std::size_t>(H) * W);
-  tbb::parallel_for(0, H, [&](int r) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int r = 0; r < H; ++r) {
     for (int c = 0; c < W; ++c) {
       int lo = kNone, hi = -kNone;
       for (int a = 0; a < S; ++a) {
@@ -87,7 +80,7 @@ std::vector<std::uint8_t> labelUniformWindows(const std::vector<float>& range, c
       const int own = label[(r + S / 2) * Wp + c + S / 2];
       settled[static_cast<std::size_t>(r) * W + c] = lo == hi && lo == own;
     }
-  });
+  }
   return settled;
 }
 
@@ -110,7 +103,7 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
   const std::vector<float> inv_gauss = inverseGaussian(S, params.sigma);
   const float inf = std::numeric_limits<float>::infinity();
   const float cutoff = params.cutoff;
-  const int H = image.height, W = image.width;
+  const int H = image.height, W = image.width, T = threadCount(threads);
   // The ranges (empty pixels at infinity) and labels with a border of `half` pixels of the
   // reference's zero padding (range 0, label 0), so that every window is read without a
   // bounds test, row by row.
@@ -132,11 +125,14 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
   const auto vote = [&](auto fixed_size) {
     constexpr int kFixed = decltype(fixed_size)::value;
     const int S = kFixed > 0 ? kFixed : params.window;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), 4096), [&](const auto& points) {
+    const std::ptrdiff_t points = static_cast<std::ptrdiff_t>(cloud.size());
+#pragma omp parallel num_threads(T)
+    {
       std::vector<float> d(static_cast<std::size_t>(S) * S), best_d(K);
       std::vector<int> lab(d.size()), best_l(K);
       std::vector<std::pair<float, int>> cand;  // the reference's selection, for ties only
-      for (std::size_t i = points.begin(); i != points.end(); ++i) {
+#pragma omp for schedule(dynamic, 4096)
+      for (std::ptrdiff_t i = 0; i < points; ++i) {
         const std::int32_t pix = image.point_pixel[i];
         if (pix < 0) continue;
         if (settled[pix]) {  // every pixel that can vote carries the pixel's own label
@@ -234,17 +230,15 @@ std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
         }
         out[i] = best_votes > 0 ? best : own;
       }
-    });
+    }
   };
-  withThreads(threads, [&] {
-    settled = labelUniformWindows(range, label, H, W, S);
-    if (params.window == 5)
-      vote(std::integral_constant<int, 5>());
-    else if (params.window == 7)
-      vote(std::integral_constant<int, 7>());
-    else
-      vote(std::integral_constant<int, 0>());
-  });
+  settled = labelUniformWindows(range, label, H, W, S, T);
+  if (params.window == 5)
+    vote(std::integral_constant<int, 5>());
+  else if (params.window == 7)
+    vote(std::integral_constant<int, 7>());
+  else
+    vote(std::integral_constant<int, 0>());
   return out;
 }
 
@@ -257,11 +251,14 @@ std::vector<int> knnLabelTransferReference(const RangeImage& image, const Cloud&
   const float inf = std::numeric_limits<float>::infinity();
   const int H = image.height, W = image.width, C = num_classes;
   std::vector<int> out(cloud.size(), 0);
-  // Points are independent: split them over threads, each with its own scratch space.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), 4096), [&](const auto& range) {
+  // Points are independent: split them over every core, each thread with its own scratch space.
+  const std::ptrdiff_t points = static_cast<std::ptrdiff_t>(cloud.size());
+#pragma omp parallel num_threads(threadCount(0))
+  {
     std::vector<std::pair<float, int>> cand(S * S);
     std::vector<int> votes(C + 1);
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+#pragma omp for schedule(dynamic, 4096)
+    for (std::ptrdiff_t i = 0; i < points; ++i) {
       const std::int32_t pix = image.point_pixel[i];
       if (pix < 0) continue;
       const int row = pix / W, col = pix % W;
@@ -302,7 +299,7 @@ std::vector<int> knnLabelTransferReference(const RangeImage& image, const Cloud&
         }
       out[i] = best_votes > 0 ? best : pixel_labels[pix];
     }
-  });
+  }
   return out;
 }
 
