@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     unsigned long long seed0 = 2000000000ULL;
     float bfs_radius = -1;
     bool use_knn = true;
+    bool reference = false;
     po::options_description opts("Usage: smac_score_model MODEL.smac [--sim N] [--kitti ROOT ...] [options]");
     opts.add_options()("help,h", "show this help")
         ("model", po::value(&model), "model file")
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
          "roots of real labelled scans (SemanticKITTI or flat velodyne/labels layout), one row each and pooled")
         ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "one BFS radius for every class (default: the pipeline's per-class radii, the model's for the rest)")
         ("knn", po::value(&use_knn)->default_value(true), "KNN label transfer to points (else pixel lookup)")
+        ("reference", po::bool_switch(&reference), "the reference path: the network without the inference optimisations, the straightforward KNN vote (to compare scores with the fast path)")
         ("params", po::value(&params_file), "pipeline parameters YAML (PanopticParams keys), applied last")
         ("threads", po::value(&threads)->default_value(2), "LibTorch threads");
     po::positional_options_description pos;
@@ -61,12 +63,14 @@ int main(int argc, char** argv) {
     const ClassConfig classes = ClassConfig::loadDefault();
     auto loaded = net::readModel(model, classes.numClasses());
     const net::ModelInfo info = loaded.info;
-    auto backend = std::make_shared<net::NetBackend>(std::move(loaded), model);
+    auto backend = std::make_shared<net::NetBackend>(
+        std::move(loaded), model, reference ? net::NetInferenceOptions::reference() : net::NetInferenceOptions());
     backend->setNumberOfThreads(threads);
     PanopticParams params = net::pipelineParams(info);
     if (bfs_radius > 0) params.instance.bfs_radius = bfs_radius;
     if (bfs_radius > 0) params.instance.bfs_radius_by_class.clear();  // one radius asked for: for every class
     params.use_knn = use_knn;
+    params.knn.reference = reference;
     if (!params_file.empty()) {
       params = PanopticParams::parse(readWholeFile(params_file, "pipeline parameters file"), params_file, params);
     }

@@ -141,7 +141,7 @@ PanopticResult PanopticPipeline::segment(const Cloud& cloud) const {
   const ScopedStageObserver observing(&observer_);
   PanopticResult r;
   auto t = std::chrono::steady_clock::now();
-  const RangeImage image = projection_.project(cloud);                                    // range view
+  const RangeImage image = projection_.project(cloud, threads_);                          // range view
   r.projection_ms = msSince(t);
   stageDone("projection");
   const PixelPrediction prediction = backend_->predict(image);                            // semantics, offsets
@@ -158,7 +158,7 @@ std::vector<PanopticResult> PanopticPipeline::segmentBatch(const std::vector<con
   auto t = std::chrono::steady_clock::now();
   std::vector<RangeImage> images;
   images.reserve(clouds.size());
-  for (const Cloud* cloud : clouds) images.push_back(projection_.project(*cloud));
+  for (const Cloud* cloud : clouds) images.push_back(projection_.project(*cloud, threads_));
   const double projection_ms = msSince(t);
   stageDone("projection");
   std::vector<const RangeImage*> views;

@@ -98,6 +98,7 @@ std::vector<int> pixelLookupLabels(const RangeImage& image, const std::vector<in
 std::vector<int> knnLabelTransfer(const RangeImage& image, const Cloud& cloud,
                                   const std::vector<int>& pixel_labels, int num_classes,
                                   const KnnParams& params, int threads) {
+  if (params.reference) return knnLabelTransferReference(image, cloud, pixel_labels, num_classes, params);
   checkKnnInput(image, cloud, pixel_labels, num_classes, params);
   const int S = params.window, half = S / 2, K = params.k, C = num_classes;
   const std::vector<float> inv_gauss = inverseGaussian(S, params.sigma);

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/pipeline/threads.h"
 
 namespace pcl_smac {
 
@@ -49,7 +50,7 @@ bool RangeProjection::pixelOf(float x, float y, float z, int& row, int& col, boo
   return true;
 }
 
-RangeImage RangeProjection::project(const Cloud& cloud) const {
+RangeImage RangeProjection::project(const Cloud& cloud, int threads) const {
   RangeImage img;
   img.height = sensor_.height;
   img.width = sensor_.width;
@@ -65,21 +66,30 @@ RangeImage RangeProjection::project(const Cloud& cloud) const {
   img.input.assign(P * RangeImage::kInputChannels, 0.0f);
 
   std::vector<float> depth(N, 0.0f);
-  std::vector<std::int32_t> valid;
-  valid.reserve(N);
-  for (std::size_t i = 0; i < N; ++i) {
+  // Each point's pixel on its own (OpenMP, the runtime of the rest of the pipeline); the
+  // order-dependent parts below run in point order.
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(N);
+  std::size_t skipped = 0, out_of_fov = 0;
+#pragma omp parallel for num_threads(threads > 0 ? threads : availableCores()) schedule(static) \
+    reduction(+ : skipped, out_of_fov) if (N > 16384)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     const auto& p = cloud[i];
     int row = 0, col = 0;
     bool oof = false;
     if (!pixelOf(p.x, p.y, p.z, row, col, &oof)) {
-      ++img.skipped_points;
+      ++skipped;
       continue;
     }
-    if (oof) ++img.out_of_fov_points;
+    out_of_fov += oof;
     img.point_pixel[i] = static_cast<std::int32_t>(img.index(row, col));
     depth[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-    valid.push_back(static_cast<std::int32_t>(i));
   }
+  img.skipped_points += skipped;
+  img.out_of_fov_points += out_of_fov;
+  std::vector<std::int32_t> valid;
+  valid.reserve(N - skipped);
+  for (std::size_t i = 0; i < N; ++i)
+    if (img.point_pixel[i] >= 0) valid.push_back(static_cast<std::int32_t>(i));
   // The closest point wins its pixel (ties: the lower index), the result of writing
   // points in descending range as the reference does, found in one pass without sorting.
   for (std::int32_t i : valid) {

@@ -18,6 +18,9 @@ struct KnnParams {
   int window = 5;       ///< S, odd.
   float sigma = 1.0f;
   float cutoff = 1.0f;  ///< Neighbours farther than this (in weighted range) do not vote.
+  /// knnLabelTransfer runs knnLabelTransferReference instead: the baseline of comparisons
+  /// such as `smac_score_model --reference`.
+  bool reference = false;
 };
 
 /// Each point takes the label of its own pixel (the winner's label, which a point that

@@ -83,8 +83,9 @@ class RangeProjection {
 
   /// Projects a cloud. NaN / Inf points and points at the origin are skipped (pixel -1);
   /// out-of-FOV points are clamped into the border rows and counted. Remission is
-  /// multiplied by the sensor's intensity_scale.
-  RangeImage project(const Cloud& cloud) const;
+  /// multiplied by the sensor's intensity_scale. The per-point angles are computed on
+  /// `threads` threads (0 = every core); the image is the same for any count.
+  RangeImage project(const Cloud& cloud, int threads = 1) const;
   /// The pixel (row, col) a point falls into, or false when the point is skipped.
   bool pixelOf(float x, float y, float z, int& row, int& col, bool* out_of_fov = nullptr) const;
 
