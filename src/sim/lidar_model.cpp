@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <utility>
 
 #include "pcl_smac/core/class_config.h"
@@ -48,6 +49,32 @@ const RemissionTransfer* remissionTransferOf(const SensorParams& sensor, std::ui
   return it == sensor.remission_transfer.end() ? nullptr : &it->second;
 }
 
+// The remission transfers of one scan, indexed, by raw class id: the per-point lookup is an
+// array read and a few steps through the quantiles.
+class RemissionTransfers {
+ public:
+  explicit RemissionTransfers(const SensorParams& sensor) : sensor_(&sensor), by_id_(kIds, nullptr) {
+    tables_.reserve(sensor.remission_transfer.size());
+    for (const auto& entry : sensor.remission_transfer) tables_.emplace_back(entry.second);
+    for (std::size_t id = 0; id < kIds; ++id)
+      if (const RemissionTransfer* t = remissionTransferOf(sensor, static_cast<std::uint16_t>(id)))
+        for (std::size_t k = 0; k < tables_.size(); ++k)
+          if (&std::next(sensor.remission_transfer.begin(), static_cast<std::ptrdiff_t>(k))->second == t) by_id_[id] = &tables_[k];
+  }
+  /// `remission` transferred for raw class `semantic` (unchanged for a class without a transfer).
+  float apply(std::uint16_t semantic, float remission) const {
+    if (semantic < kIds) return by_id_[semantic] ? static_cast<float>(by_id_[semantic]->apply(remission)) : remission;
+    const RemissionTransfer* t = remissionTransferOf(*sensor_, semantic);
+    return t ? static_cast<float>(t->apply(remission)) : remission;
+  }
+
+ private:
+  static constexpr std::size_t kIds = 260;  // SemanticKITTI's raw ids are below 260
+  const SensorParams* sensor_;
+  std::vector<RemissionTransferTable> tables_;
+  std::vector<const RemissionTransferTable*> by_id_;
+};
+
 // Pose steps over a sweep with fitted lasers (their firing times do not fall on image columns).
 constexpr int kPoseSteps = 4096;
 
@@ -89,7 +116,12 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
     return out;
   }
   std::uint64_t stride = static_cast<std::uint64_t>(width);
-  for (const LaserGeometry& l : sensor.lasers) stride = std::max<std::uint64_t>(stride, static_cast<std::uint64_t>(l.firings));
+  std::size_t total = 0;
+  for (const LaserGeometry& l : sensor.lasers) {
+    stride = std::max<std::uint64_t>(stride, static_cast<std::uint64_t>(l.firings));
+    total += static_cast<std::size_t>(l.firings > 0 ? l.firings : width);
+  }
+  out.reserve(total);
   for (std::size_t b = 0; b < sensor.lasers.size(); ++b) {
     const LaserGeometry& l = sensor.lasers[b];
     const int n = l.firings > 0 ? l.firings : width;
@@ -160,6 +192,7 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
   const Eigen::Affine3f reference_inverse = (scene.egoPoseAt(timing.start) * mount).inverse();
   const bool deskew = timing.rolling_shutter && timing.deskew;
 
+  const RemissionTransfers transfers(sensor);
   SimulatedScan scan;
   scan.cloud.reserve(firings.size());
   scan.labels.reserve(firings.size());
@@ -218,8 +251,7 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
       const float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
       if (range < min_range || range > max_range) continue;
       float remission = reflectivity * (1.0f + 0.15f * rnd.normal(2)) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
-      if (const RemissionTransfer* t = remissionTransferOf(sensor, tag.semantic))
-        remission = static_cast<float>(t->apply(remission));
+      remission = transfers.apply(tag.semantic, remission);
       remission = std::round(std::clamp(remission, 0.0f, 1.0f) * 100.0f) / 100.0f;  // KITTI stores 0.01 steps
       Eigen::Vector3f q = fire.origin + fire.direction * range;
       if (deskew) q = reference_inverse * (poseAt(fire) * q);

@@ -57,6 +57,37 @@ TEST(SensorCalibration, RemissionTransferInterpolatesAndClamps) {
   EXPECT_DOUBLE_EQ(t.apply(0.9), 0.5);
 }
 
+// The indexed transfer the simulator uses gives exactly what RemissionTransfer::apply gives:
+// on the quantiles themselves, between them, outside them, with repeated quantiles (a class
+// whose remission is often exactly 0) and with few bins for many quantiles.
+TEST(SensorCalibration, IndexedRemissionTransferEqualsApply) {
+  RemissionTransfer t;
+  std::uint64_t state = 12345;
+  const auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+  };
+  for (int i = 0; i < 101; ++i) {
+    t.from.push_back(i < 40 ? 0.0 : 0.002 * (i - 40) * (i - 40) / 10.0);
+    t.to.push_back(i < 45 ? 0.0 : 0.01 * (i - 45));
+  }
+  for (int bins : {1, 7, 1024}) {
+    const RemissionTransferTable table(t, bins);
+    for (const double q : t.from) {
+      EXPECT_EQ(table.apply(q), t.apply(q)) << q;
+      EXPECT_EQ(table.apply(std::nextafter(q, 1.0)), t.apply(std::nextafter(q, 1.0))) << q;
+      EXPECT_EQ(table.apply(std::nextafter(q, -1.0)), t.apply(std::nextafter(q, -1.0))) << q;
+    }
+    for (int i = 0; i < 20000; ++i) {
+      const double v = -0.1 + 1.2 * uniform() * t.from.back();
+      ASSERT_EQ(table.apply(v), t.apply(v)) << "bins " << bins << ", value " << v;
+    }
+  }
+  const RemissionTransfer flat{{0.2, 0.2}, {0.1, 0.6}};  // no range to index: the plain search
+  EXPECT_EQ(RemissionTransferTable(flat).apply(0.2), flat.apply(0.2));
+  EXPECT_EQ(RemissionTransferTable(flat).apply(0.5), flat.apply(0.5));
+}
+
 TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
   pcl_smac_test::ScratchDir dir;
   SensorParams few = fittedLike();

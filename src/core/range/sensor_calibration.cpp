@@ -28,11 +28,39 @@ double RemissionTransfer::apply(double remission) const {
   if (from.size() < 2) return remission;
   if (remission <= from.front()) return to.front();
   if (remission >= from.back()) return to.back();
-  std::size_t hi = 1;
-  while (from[hi] < remission) ++hi;
+  // The first quantile not below `remission` (from[0] < remission < from.back() here).
+  return applyAt(remission,
+                 static_cast<std::size_t>(std::lower_bound(from.begin() + 1, from.end(), remission) - from.begin()));
+}
+
+double RemissionTransfer::applyAt(double remission, std::size_t hi) const {
   const double span = from[hi] - from[hi - 1];
   const double t = span > 0.0 ? (remission - from[hi - 1]) / span : 1.0;
   return to[hi - 1] + t * (to[hi] - to[hi - 1]);
+}
+
+RemissionTransferTable::RemissionTransferTable(const RemissionTransfer& transfer, int bins) : transfer_(&transfer) {
+  const std::vector<double>& from = transfer.from;
+  if (from.size() < 2 || bins < 1 || !(from.back() > from.front())) return;
+  lo_ = from.front();
+  const double step = (from.back() - from.front()) / bins;
+  inv_step_ = 1.0 / step;
+  first_.resize(static_cast<std::size_t>(bins));
+  for (int b = 0; b < bins; ++b)
+    first_[static_cast<std::size_t>(b)] = static_cast<std::uint32_t>(
+        std::lower_bound(from.begin() + 1, from.end(), lo_ + b * step) - from.begin());
+}
+
+double RemissionTransferTable::apply(double remission) const {
+  const std::vector<double>& from = transfer_->from;
+  if (first_.empty() || !(remission > from.front()) || !(remission < from.back())) return transfer_->apply(remission);
+  // The bin below the one `remission` falls in starts below it whatever the rounding of the
+  // bin's computation, so the segment is at or after its first index.
+  const double b = (remission - lo_) * inv_step_;
+  const std::size_t bin = std::min(first_.size() - 1, static_cast<std::size_t>(std::max(0.0, b - 1.0)));
+  std::size_t hi = first_[bin];
+  while (from[hi] < remission) ++hi;
+  return transfer_->applyAt(remission, hi);
 }
 
 void readSensorCalibration(const detail::YamlMap& root, SensorParams& s) {

@@ -3,6 +3,7 @@
 /// LiDAR sensor parameters as a value type with presets, shared by the range projection
 /// and the simulator, and loadable from a YAML file (see data/sensors/*.yaml).
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -34,6 +35,23 @@ struct RemissionTransfer {
   std::vector<double> to;
   /// The transferred value of `remission` (clamped at the ends of `from`).
   double apply(double remission) const;
+  /// apply() when `hi` is the first index >= 1 with from[hi] >= remission, and
+  /// from.front() < remission < from.back().
+  double applyAt(double remission, std::size_t hi) const;
+};
+
+/// A RemissionTransfer with an index over its range, for transferring many values: apply()
+/// gives exactly RemissionTransfer::apply, finding the segment from a table of uniform bins
+/// instead of searching the quantiles. Keeps a pointer to `transfer`, which must outlive it.
+class RemissionTransferTable {
+ public:
+  explicit RemissionTransferTable(const RemissionTransfer& transfer, int bins = 1024);
+  double apply(double remission) const;
+
+ private:
+  const RemissionTransfer* transfer_;
+  double lo_ = 0.0, inv_step_ = 0.0;
+  std::vector<std::uint32_t> first_;  ///< per bin, the first index >= 1 whose quantile is at least the bin's start
 };
 
 /// Geometry of a spinning LiDAR and of its range image.
