@@ -32,7 +32,7 @@ endfunction()
 
 pcl_smac_library(pcl_smac_core core
   SOURCES
-    core/class_config.cpp core/stage_observer.cpp
+    core/class_config.cpp core/stage_observer.cpp core/memory_reuse.cpp
     core/range/sensor.cpp core/range/sensor_calibration.cpp core/range/range_projection.cpp
     core/range/knn.cpp core/range/laser_runs.cpp core/range/laser_fit.cpp
     core/bev/bev_grid.cpp core/bev/sma.cpp core/bev/sma_windows.cpp core/bev/radius_bfs.cpp
@@ -71,7 +71,7 @@ if(PCL_SMAC_WITH_NET)
   pcl_smac_library(pcl_smac_net net
     SOURCES
       net/net_backend.cpp net/batch_norm_hook.cpp net/blocks.cpp net/clsa_kernels.cpp
-      net/image_tensors.cpp net/memory_reuse.cpp net/model_io.cpp net/net_config.cpp net/sensor_header_fields.cpp net/sma_torch.cpp net/smac_net.cpp
+      net/image_tensors.cpp net/model_io.cpp net/net_config.cpp net/sensor_header_fields.cpp net/sma_torch.cpp net/smac_net.cpp
     PUBLIC_LIBS pcl_smac_core ${TORCH_LIBRARIES})
   # LibTorch's headers dominate the compile time of every file of the network libraries:
   # parse them once per build (the tests do the same).

@@ -22,6 +22,7 @@
 #include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/io/formats.h"
+#include "pcl_smac/core/memory_reuse.h"
 #include "pcl_smac/sim/random.h"
 #include "pcl_smac/sim/simulator.h"
 
@@ -63,6 +64,9 @@ void writePoses(const std::string& path, const std::vector<Eigen::Matrix4f>& pos
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_simulate", [&]() {
+    // Every scan allocates and frees megabytes (rays, meshes, BVH, cloud): keep them for the
+    // next scan instead of faulting fresh pages in (docs/simulator.md, "Speed").
+    keepFreedMemoryForReuse();
     std::string out, sequences_text, sensor_name, mode;
     int scans = 0, threads = 0;
     std::uint64_t seed = 7;

@@ -11,10 +11,10 @@
 
 #include "pcl_smac/core/bev/sma_windows.h"
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/memory_reuse.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/pipeline/threads.h"
 #include "pcl_smac/net/image_tensors.h"
-#include "memory_reuse.h"
 
 namespace pcl_smac::net {
 
@@ -22,7 +22,7 @@ NetBackend::NetBackend(LoadedModel model, std::string name, InferenceOptions opt
     : model_(std::move(model)), name_(std::move(name)), options_(options) {
   model_.net->eval();
   if (options_.fold_batchnorm) foldBatchNorm(*model_.net);
-  if (options_.keep_freed_memory) detail::keepFreedMemoryForReuse();
+  if (options_.keep_freed_memory) keepFreedMemoryForReuse();
 }
 
 namespace {

@@ -132,7 +132,10 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
     for (int c = 0; c < n; ++c) {
       const std::uint64_t i = b * stride + static_cast<std::uint64_t>(c);
       const double jitter = 0.1 * step * ((mix64(key + i) & 0xFFFFu) * (1.0 / 65536.0) - 0.5);
-      const double yaw = std::remainder(c * step + phase + jitter, 2.0 * M_PI);
+      // std::remainder(a, 2 pi) for a in (-step, 2 pi + 2 step): a - 2 pi above pi, exact there
+      // (Sterbenz), a itself below; the same value without the library call.
+      const double a = c * step + phase + jitter;
+      const double yaw = a > M_PI ? a - 2.0 * M_PI : a;
       const double el = (l.elevation_deg + l.sin_deg * std::sin(yaw) + l.cos_deg * std::cos(yaw)) * M_PI / 180.0;
       // The sensor spins clockwise (azimuth falling with time) and the sweep starts facing forward.
       const double turned = std::fmod(2.0 * M_PI - (c * step + phase), 2.0 * M_PI) / (2.0 * M_PI);

@@ -46,6 +46,10 @@ namespace {
 
 void attachTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, unsigned id) {
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // A scene with geometries is built in two levels, and each geometry's own BVH takes the
+  // geometry's quality, not the scene's: without this, the SAH builder (4x the build time of
+  // the Morton one here, for ~10 % faster rays on the one scan each scene serves).
+  rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_LOW);
   fillBuffers(g, mesh, 0, true);
   rtcCommitGeometry(g);
   rtcAttachGeometryByID(scene, g, id);
@@ -85,6 +89,7 @@ void attachMoving(RTCDevice device, RTCScene scene, const TriangleMesh* begin, c
   if (end && (end->vertexCount() != begin->vertexCount() || end->triangleCount() != begin->triangleCount()))
     throw Error("moving mesh: begin and end poses have different topology");
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_LOW);
   if (end) {
     rtcSetGeometryTimeStepCount(g, 2);
     fillBuffers(g, *begin, 0, true);

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "memory_reuse.h"
+#include "pcl_smac/core/memory_reuse.h"
 
 namespace {
 long minorFaults() {
@@ -24,8 +24,8 @@ TEST(MemoryReuse, FreedActivationSizedBlocksAreReusedWithoutPageFaults) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__GLIBC__)
   GTEST_SKIP() << "the sanitizers replace malloc; the settings are glibc's";
 #else
-  ASSERT_TRUE(pcl_smac::net::detail::keepFreedMemoryForReuse());
-  EXPECT_TRUE(pcl_smac::net::detail::keepFreedMemoryForReuse());  // again: a no-op, still true
+  ASSERT_TRUE(pcl_smac::keepFreedMemoryForReuse());
+  EXPECT_TRUE(pcl_smac::keepFreedMemoryForReuse());  // again: a no-op, still true
   constexpr std::size_t kBytes = 8u << 20;
   const auto round = [] {
     char* blocks[3];

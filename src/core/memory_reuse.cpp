@@ -1,11 +1,13 @@
-// glibc malloc settings for the network's activations (see memory_reuse.h).
-#include "memory_reuse.h"
+// glibc malloc settings for large, short-lived blocks (see memory_reuse.h).
+#include "pcl_smac/core/memory_reuse.h"
+
+#include <cstdlib>  // defines __GLIBC__ (through <features.h>) on glibc systems
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
-namespace pcl_smac::net::detail {
+namespace pcl_smac {
 
 bool keepFreedMemoryForReuse() {
 #if defined(__GLIBC__)
@@ -17,4 +19,4 @@ bool keepFreedMemoryForReuse() {
 #endif
 }
 
-}  // namespace pcl_smac::net::detail
+}  // namespace pcl_smac
