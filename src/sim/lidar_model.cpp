@@ -201,12 +201,25 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
   scan.labels.reserve(firings.size());
   const float max_range = static_cast<float>(sensor.max_range), min_range = static_cast<float>(sensor.min_range);
   const float t_far = static_cast<float>(sensor.max_range + 3.0 * sensor.range_noise_std);
+  // A ray's random draws are hashes of its index, so whether its return is dropped (the
+  // sensor's dropout and the laser's own rate) is known before it is cast: such rays are not
+  // cast at all, which gives the same scan as casting them and dropping the return.
+  const auto dropped = [&](const Firing& fire) {
+    const RayRandom rnd(key, fire.index);
+    if (rnd.uniform(0, 0) < sensor.dropout_rate) return true;
+    return fire.drop_rate > 0.0f &&
+           static_cast<float>(mix64(rnd.h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f) < fire.drop_rate;
+  };
+  std::vector<std::uint32_t> cast_order;
+  cast_order.reserve(firings.size());
+  for (std::size_t f = 0; f < firings.size(); ++f)
+    if (!dropped(firings[f])) cast_order.push_back(static_cast<std::uint32_t>(f));
   Ray rays[16];
   RayHit hits[16];
-  for (std::size_t f0 = 0; f0 < firings.size(); f0 += 16) {
-    const int n = static_cast<int>(std::min<std::size_t>(16, firings.size() - f0));
+  for (std::size_t f0 = 0; f0 < cast_order.size(); f0 += 16) {
+    const int n = static_cast<int>(std::min<std::size_t>(16, cast_order.size() - f0));
     for (int k = 0; k < n; ++k) {
-      const Firing& fire = firings[f0 + k];
+      const Firing& fire = firings[cast_order[f0 + k]];
       const Eigen::Affine3f& pose = poseAt(fire);
       Ray& r = rays[k];
       r.origin = pose * fire.origin;
@@ -219,7 +232,7 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
     for (int k = 0; k < n; ++k) {
       RayHit hit = hits[k];
       if (!hit.hit) continue;  // sky or beyond range
-      const Firing& fire = firings[f0 + k];
+      const Firing& fire = firings[cast_order[f0 + k]];
       const RayRandom rnd(key, fire.index);
       const SurfaceTag* tag_ptr =
           hit.moving ? &moving_begin.tagOfTriangle(hit.triangle) : &scene.static_mesh.tagOfTriangle(hit.triangle);
@@ -235,10 +248,6 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
       }
       if (!hit.hit) continue;
       const SurfaceTag& tag = *tag_ptr;
-      if (rnd.uniform(0, 0) < sensor.dropout_rate) continue;
-      if (fire.drop_rate > 0.0f &&
-          static_cast<float>(mix64(rnd.h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f) < fire.drop_rate)
-        continue;
       if (tag.no_return > 0.0f && rnd.uniform(0, 1) < tag.no_return) continue;
       const float cos_inc = std::abs(hit.normal.dot(rays[k].direction));
       const float reflectivity = apparentReflectivity(tag.albedo, cos_inc);
