@@ -1,5 +1,6 @@
 #include "pcl_smac/sim/ray_caster.h"
 
+#include <algorithm>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -149,35 +150,39 @@ void RayCaster::castPacket(const Ray* rays, int count, RayHit* hits) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
-  for (int k = 0; k < 16; ++k) {
-    valid[k] = k < count ? -1 : 0;
-    const Ray& r = rays[k < count ? k : 0];
-    packet.ray.org_x[k] = r.origin.x();
-    packet.ray.org_y[k] = r.origin.y();
-    packet.ray.org_z[k] = r.origin.z();
-    packet.ray.dir_x[k] = r.direction.x();
-    packet.ray.dir_y[k] = r.direction.y();
-    packet.ray.dir_z[k] = r.direction.z();
-    packet.ray.tnear[k] = r.t_near;
-    packet.ray.tfar[k] = r.t_far;
-    packet.ray.time[k] = r.time;
-    packet.ray.mask[k] = 0xFFFFFFFFu;
-    packet.ray.id[k] = static_cast<unsigned>(k);
-    packet.ray.flags[k] = 0;
-    packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-  }
-  rtcIntersect16(valid, impl_->scene, &context, &packet);
-  for (int k = 0; k < count; ++k) {
-    RayHit& h = hits[k];
-    h.hit = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
-    if (!h.hit) continue;
-    h.distance = packet.ray.tfar[k];
-    h.normal = Eigen::Vector3f(packet.hit.Ng_x[k], packet.hit.Ng_y[k], packet.hit.Ng_z[k]).normalized();
-    h.moving = packet.hit.instID[0][k] == RTC_INVALID_GEOMETRY_ID && packet.hit.geomID[k] == impl_->moving_id;
-    h.triangle = packet.hit.primID[k];
+  // Two packets of 8: AVX2's width, which Embree traverses natively.
+  for (int base = 0; base < count; base += 8) {
+    const int n = std::min(8, count - base);
+    alignas(32) RTCRayHit8 packet;
+    alignas(32) int valid[8];
+    for (int k = 0; k < 8; ++k) {
+      valid[k] = k < n ? -1 : 0;
+      const Ray& r = rays[base + (k < n ? k : 0)];
+      packet.ray.org_x[k] = r.origin.x();
+      packet.ray.org_y[k] = r.origin.y();
+      packet.ray.org_z[k] = r.origin.z();
+      packet.ray.dir_x[k] = r.direction.x();
+      packet.ray.dir_y[k] = r.direction.y();
+      packet.ray.dir_z[k] = r.direction.z();
+      packet.ray.tnear[k] = r.t_near;
+      packet.ray.tfar[k] = r.t_far;
+      packet.ray.time[k] = r.time;
+      packet.ray.mask[k] = 0xFFFFFFFFu;
+      packet.ray.id[k] = static_cast<unsigned>(k);
+      packet.ray.flags[k] = 0;
+      packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, impl_->scene, &context, &packet);
+    for (int k = 0; k < n; ++k) {
+      RayHit& h = hits[base + k];
+      h.hit = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+      if (!h.hit) continue;
+      h.distance = packet.ray.tfar[k];
+      h.normal = Eigen::Vector3f(packet.hit.Ng_x[k], packet.hit.Ng_y[k], packet.hit.Ng_z[k]).normalized();
+      h.moving = packet.hit.instID[0][k] == RTC_INVALID_GEOMETRY_ID && packet.hit.geomID[k] == impl_->moving_id;
+      h.triangle = packet.hit.primID[k];
+    }
   }
 }
 
