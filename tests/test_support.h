@@ -81,4 +81,16 @@ inline std::string errorOf(const std::function<void()>& f) {
   return "";
 }
 
+/// `f` throws a pcl_smac::Error whose message starts with "`source`: " and contains `needle`.
+inline void expectErrorContaining(const std::function<void()>& f, const std::string& source, const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "expected pcl_smac::Error containing '" << needle << "'";
+  } catch (const pcl_smac::Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(source + ": ", 0), 0u) << "does not start with " << source << ": " << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
+  }
+}
+
 }  // namespace pcl_smac_test

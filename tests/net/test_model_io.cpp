@@ -18,6 +18,8 @@
 
 using namespace pcl_smac::net;
 
+using pcl_smac_test::expectErrorContaining;
+
 namespace {
 // A file in this process's scratch directory, which is removed when the process exits.
 std::string tempPath(const std::string& name) {
@@ -51,17 +53,6 @@ std::string withoutHeaderLine(std::string bytes, const std::string& key) {
   return bytes;
 }
 
-// The call throws a pcl_smac::Error that names `path` and contains `needle`.
-void expectErrorContaining(const std::function<void()>& f, const std::string& path, const std::string& needle) {
-  try {
-    f();
-    FAIL() << "expected pcl_smac::Error containing '" << needle << "'";
-  } catch (const pcl_smac::Error& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << "does not start with the file name: " << what;
-    EXPECT_NE(what.find(needle), std::string::npos) << what;
-  }
-}
 }  // namespace
 
 TEST(ModelIo, RoundTripGivesTheSameOutputs) {

@@ -14,6 +14,8 @@
 using namespace pcl_smac;
 using namespace pcl_smac::net;
 
+using pcl_smac_test::expectErrorContaining;
+
 namespace {
 std::string tempPath(const std::string& name) {
   static const pcl_smac_test::ScratchDir dir;
@@ -105,16 +107,6 @@ std::string withHeaderLine(std::string bytes, const std::string& key, const std:
   return bytes;
 }
 
-void expectErrorContaining(const std::function<void()>& f, const std::string& source, const std::string& needle) {
-  try {
-    f();
-    FAIL() << "expected pcl_smac::Error containing '" << needle << "'";
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(source + ": ", 0), 0u) << "does not start with the source: " << what;
-    EXPECT_NE(what.find(needle), std::string::npos) << what;
-  }
-}
 }  // namespace
 
 TEST(ModelSensor, AFittedSensorReadsBackExactly) {
