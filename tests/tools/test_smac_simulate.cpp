@@ -121,16 +121,19 @@ TEST(SmacSimulate, KilledRunLeavesOnlyWholeScansAndResumes) {
   const std::vector<std::string> args{"--out", out, "--scans", "200", "--seed", "9", "--threads", "1"};
   const auto killed = runTool("smac_simulate", args, "timeout -s KILL 0.5");
   EXPECT_NE(killed.exit_code, 0) << "the run finished before it was killed; the test needs a longer run";
-  const SemanticKittiDataset dataset(out);
-  const auto done = dataset.scanNames(0);
-  EXPECT_LT(done.size(), 200u);
-  for (const auto& name : done) {  // every .bin under its final name is whole and has its labels
-    Cloud cloud;
-    readBin(dataset.scanPath(0, name), cloud);
-    EXPECT_EQ(readLabels(dataset.labelPath(0, name)).size(), cloud.size()) << name;
+  // On a loaded machine the kill may come before the sequence's folder exists: no scan then.
+  if (std::filesystem::exists(out + "/sequences/00/velodyne")) {
+    const SemanticKittiDataset dataset(out);
+    const auto done = dataset.scanNames(0);
+    EXPECT_LT(done.size(), 200u);
+    for (const auto& name : done) {  // every .bin under its final name is whole and has its labels
+      Cloud cloud;
+      readBin(dataset.scanPath(0, name), cloud);
+      EXPECT_EQ(readLabels(dataset.labelPath(0, name)).size(), cloud.size()) << name;
+    }
   }
   const auto r = runTool("smac_simulate", args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(dataset.scanNames(0).size(), 200u);
+  EXPECT_EQ(SemanticKittiDataset(out).scanNames(0).size(), 200u);
   EXPECT_EQ(temporaries(out), 0u);
 }
