@@ -71,6 +71,12 @@ struct LabelledScan {
   }
 };
 
+/// A file in this process's scratch directory, which is removed when the process exits.
+inline std::string processScratchFile(const std::string& name) {
+  static const ScratchDir dir;
+  return dir.file(name);
+}
+
 /// The message of the pcl_smac::Error that `f` throws, or "" when it throws none.
 inline std::string errorOf(const std::function<void()>& f) {
   try {

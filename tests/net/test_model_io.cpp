@@ -21,11 +21,7 @@ using namespace pcl_smac::net;
 using pcl_smac_test::expectErrorContaining;
 
 namespace {
-// A file in this process's scratch directory, which is removed when the process exits.
-std::string tempPath(const std::string& name) {
-  static const pcl_smac_test::ScratchDir dir;
-  return dir.file(name);
-}
+std::string tempPath(const std::string& name) { return pcl_smac_test::processScratchFile(name); }
 
 ModelInfo tinyInfo(int classes = 20) {
   ModelInfo info;

@@ -17,10 +17,7 @@ using namespace pcl_smac::net;
 using pcl_smac_test::expectErrorContaining;
 
 namespace {
-std::string tempPath(const std::string& name) {
-  static const pcl_smac_test::ScratchDir dir;
-  return dir.file(name);
-}
+std::string tempPath(const std::string& name) { return pcl_smac_test::processScratchFile(name); }
 
 // A sensor no preset describes: every field off its default, doubles that need 17 digits.
 SensorParams fittedSensor() {
