@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
+#include <map>
 #include <utility>
 
 #include "pcl_smac/core/class_config.h"
@@ -54,12 +54,9 @@ const RemissionTransfer* remissionTransferOf(const SensorParams& sensor, std::ui
 class RemissionTransfers {
  public:
   explicit RemissionTransfers(const SensorParams& sensor) : sensor_(&sensor), by_id_(kIds, nullptr) {
-    tables_.reserve(sensor.remission_transfer.size());
-    for (const auto& entry : sensor.remission_transfer) tables_.emplace_back(entry.second);
+    for (const auto& entry : sensor.remission_transfer) tables_.emplace(&entry.second, RemissionTransferTable(entry.second));
     for (std::size_t id = 0; id < kIds; ++id)
-      if (const RemissionTransfer* t = remissionTransferOf(sensor, static_cast<std::uint16_t>(id)))
-        for (std::size_t k = 0; k < tables_.size(); ++k)
-          if (&std::next(sensor.remission_transfer.begin(), static_cast<std::ptrdiff_t>(k))->second == t) by_id_[id] = &tables_[k];
+      if (const RemissionTransfer* t = remissionTransferOf(sensor, static_cast<std::uint16_t>(id))) by_id_[id] = &tables_.at(t);
   }
   /// `remission` transferred for raw class `semantic` (unchanged for a class without a transfer).
   float apply(std::uint16_t semantic, float remission) const {
@@ -71,7 +68,7 @@ class RemissionTransfers {
  private:
   static constexpr std::size_t kIds = 260;  // SemanticKITTI's raw ids are below 260
   const SensorParams* sensor_;
-  std::vector<RemissionTransferTable> tables_;
+  std::map<const RemissionTransfer*, RemissionTransferTable> tables_;  // by the transfer it indexes
   std::vector<const RemissionTransferTable*> by_id_;
 };
 
