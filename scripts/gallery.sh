@@ -84,8 +84,19 @@ segment() {  # name title input [smac_segment options...]
 }
 
 kitti="$shared/semantickitti/sequences/00"
-segment kitti_00_000000 "Real KITTI frame (SemanticKITTI sequence 00, frame 0) against its ground truth" \
+segment kitti_00_000000 "Real KITTI frame (SemanticKITTI sequence 00, frame 0) against its ground truth (one of the shipped model's fine-tuning frames)" \
   "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
+# The shipped model was fine-tuned on that frame's drive: the same recipe trained on the other
+# drive only shows what a user gets on a drive the model never saw (docs/model_card.md).
+cross="data/runs/ft_d/final_ema.smac"
+if [ -f "$cross" ]; then
+  saved=("${model_args[@]}")
+  model_args=(--model "$cross")
+  segment kitti_00_000000_cross_drive \
+    "The same frame, with the fine-tuning recipe trained on the other drive only (segnet4d): a drive the model never saw" \
+    "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
+  model_args=("${saved[@]}")
+fi
 segment ouster128_000000 "Ouster OS1-128 scan (no labels; without outlines, the instances are too many to read)" \
   "$shared/ouster128/000000.pcd" --sensor os1-128
 "$build/tools/smac_simulate" --out "$work/sim" --sequences 00 --scans 1 --seed 19 --sensor hdl64 > /dev/null

@@ -35,7 +35,8 @@ if(PCL_SMAC_WITH_SIM)
 endif()
 
 # The network: scoring a model (on simulated scans too when the simulator is built),
-# a model file's description (and its sensor restamped), AdaBN adaptation, training charts; training itself and the input-swap study need both.
+# a model file's description (and its sensor restamped), AdaBN adaptation, pseudo-labels for
+# self-training, training charts; training itself and the input-swap study need both.
 if(PCL_SMAC_WITH_NET)
   pcl_smac_tool(smac_score_model SOURCES smac_score_model.cpp LIBS pcl_smac_net)
   if(PCL_SMAC_WITH_SIM)
@@ -44,6 +45,7 @@ if(PCL_SMAC_WITH_NET)
   endif()
   pcl_smac_tool(smac_model_info SOURCES smac_model_info.cpp LIBS pcl_smac_net)
   pcl_smac_tool(smac_adapt_bn SOURCES smac_adapt_bn.cpp LIBS pcl_smac_train)
+  pcl_smac_tool(smac_pseudo_label SOURCES smac_pseudo_label.cpp LIBS pcl_smac_net)
   pcl_smac_tool(smac_plot_training SOURCES smac_plot_training.cpp LIBS pcl_smac_train)
 endif()
 if(PCL_SMAC_WITH_NET AND PCL_SMAC_WITH_SIM)

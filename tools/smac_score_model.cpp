@@ -1,7 +1,10 @@
 // smac_score_model: scores a model file with the core pipeline (BEV grid, SMA, BFS, KNN,
 // voting) and the project's evaluator, on held-out simulated scans (seeds disjoint from
 // training's) and/or the labelled scans of a SemanticKITTI directory.
+#include <algorithm>
 #include <cstdio>
+#include <utility>
+#include <vector>
 #include <memory>
 #include <optional>
 
@@ -31,6 +34,30 @@ void print(const char* what, const PanopticResults& r) {
     if (c.tp + c.fn > 0 || c.sem_tp + c.sem_fn > 0)
       std::printf("  %-14s PQ %.3f  IoU %.3f  tp %lld fp %lld fn %lld\n", c.name.c_str(), c.pq, c.iou, c.tp, c.fp, c.fn);
 }
+
+// Where each ground-truth class's points went: the predicted classes that took at least 5 %
+// of them, largest first (the rows of the evaluator's confusion matrix, read by column).
+void printConfusion(const ClassConfig& classes, const PanopticEvaluator& evaluator) {
+  const int C = evaluator.numClasses();
+  const std::vector<long long>& conf = evaluator.confusion();
+  std::printf("  where each true class went (predicted share of its points, >= 5 %%):\n");
+  for (int gt = 0; gt < C; ++gt) {
+    if (classes.isIgnored(gt)) continue;
+    long long total = 0;
+    for (int pred = 0; pred < C; ++pred) total += conf[static_cast<std::size_t>(pred) * C + gt];
+    if (total == 0) continue;
+    std::vector<std::pair<long long, int>> shares;
+    for (int pred = 0; pred < C; ++pred) shares.emplace_back(conf[static_cast<std::size_t>(pred) * C + gt], pred);
+    std::sort(shares.begin(), shares.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::printf("    %-14s %9lld points ->", classes.trainName(gt).c_str(), total);
+    for (const auto& [count, pred] : shares) {
+      const double share = static_cast<double>(count) / static_cast<double>(total);
+      if (share < 0.05) break;
+      std::printf(" %s %.2f", pred == 0 ? "unlabelled" : classes.trainName(pred).c_str(), share);
+    }
+    std::printf("\n");
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,7 +68,7 @@ int main(int argc, char** argv) {
     unsigned long long seed0 = 2000000000ULL;
     float bfs_radius = -1;
     bool use_knn = true;
-    bool reference = false;
+    bool reference = false, confusion = false;
     po::options_description opts("Usage: smac_score_model MODEL.smac [--sim N] [--kitti ROOT ...] [options]");
     opts.add_options()("help,h", "show this help")
         ("model", po::value(&model), "model file")
@@ -52,6 +79,7 @@ int main(int argc, char** argv) {
         ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "one BFS radius for every class (default: the pipeline's per-class radii, the model's for the rest)")
         ("knn", po::value(&use_knn)->default_value(true), "KNN label transfer to points (else pixel lookup)")
         ("reference", po::bool_switch(&reference), "the reference path: the network without the inference optimisations, the straightforward KNN vote (to compare scores with the fast path)")
+        ("confusion", po::bool_switch(&confusion), "also print, for each true class, the classes its points were predicted as")
         ("params", po::value(&params_file), "pipeline parameters YAML (PanopticParams keys), applied last")
         ("threads", po::value(&threads)->default_value(2), "LibTorch threads");
     po::positional_options_description pos;
@@ -99,6 +127,7 @@ int main(int argc, char** argv) {
       }
       bar.finish();
       print(("simulated (seeds " + std::to_string(seed0) + "..)").c_str(), evaluator.results());
+      if (confusion) printConfusion(classes, evaluator);
       std::printf("  mean network %.1f ms, post-network %.1f ms per scan\n", net_ms / sim_scans, post_ms / sim_scans);
 #else
       throw Error("this build has no simulator (pcl_smac_sim)");
@@ -121,8 +150,10 @@ int main(int argc, char** argv) {
         }
         if (found == 0) throw fileError(root, "holds no labelled scans");
         print(("real " + root).c_str(), evaluator.results());
+        if (confusion) printConfusion(classes, evaluator);
       }
       if (kitti.size() > 1) print("real, pooled", pooled.results());
+      if (kitti.size() > 1 && confusion) printConfusion(classes, pooled);
     }
     return 0;
   });

@@ -96,6 +96,8 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   geometries.clear();
   const NetOutput net_out = model_.net->forward(input, geometry);
   const auto sem = net_out.logits.argmax(1).to(torch::kInt).contiguous();
+  torch::Tensor conf;
+  if (options_.confidence) conf = torch::softmax(net_out.logits, 1).amax(1).to(torch::kFloat).contiguous();
   const auto off = net_out.offsets.permute({0, 2, 3, 1}).contiguous();
   const auto feat = net_out.features.permute({0, 2, 3, 1}).contiguous();
   const int* s = sem.data_ptr<int>();
@@ -105,6 +107,11 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
     PixelPrediction& p = out[b];
     const RangeImage& image = *images[b];
     for (std::size_t i = 0; i < n; ++i) p.semantic[i] = image.pixel_point[i] >= 0 ? s[b * n + i] : 0;
+    if (conf.defined()) {
+      const float* c = conf.data_ptr<float>();
+      p.confidence.assign(n, 0.0f);
+      for (std::size_t i = 0; i < n; ++i) p.confidence[i] = image.pixel_point[i] >= 0 ? c[b * n + i] : 0.0f;
+    }
     std::copy_n(o + b * n * 2, n * 2, p.offset_xy.data());
     std::copy_n(f + b * p.features.size(), p.features.size(), p.features.data());
   }

@@ -579,6 +579,40 @@ std::optional<Invocation> smacModelInfo(Case c, const Inputs& in, const std::str
   return std::nullopt;
 }
 
+std::optional<Invocation> smacPseudoLabel(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
+  if (c == Case::WrongLengthLabels) {
+    why = "reads no labels of its inputs (it writes labels)";
+    return std::nullopt;
+  }
+  const std::string model = in.model();
+  if (model.empty()) {
+    why = "needs a model file, made with smac_train, which is not built";
+    return std::nullopt;
+  }
+  const std::string pseudo = out + "/pseudo";
+  const auto run = [&](const std::string& m, const std::string& root, const std::string& o) {
+    return std::vector<std::string>{m, "--scans", root, "--out", o, "--threads", "1"};
+  };
+  const std::string good = in.file("ds_good");
+  switch (c) {
+    case Case::MissingFile: return Invocation{run(in.file("no_such.smac"), good, pseudo), "", {{"no_such.smac"}, {"cannot open"}}};
+    case Case::EmptyFile: return Invocation{run(in.file("empty.smac"), good, pseudo), "", {{"empty.smac"}, {"empty model file"}}};
+    case Case::TruncatedFile:
+      return Invocation{run(in.file("truncated.smac"), good, pseudo), "", {{"truncated.smac"}, {"truncated"}}};
+    case Case::NanInfCoordinates:
+      return Invocation{run(model, in.file("ds_naninf"), pseudo), "", {{"000000.bin"}}, true, {{"wrote 1 pseudo-labelled scans"}}};
+    case Case::TenMillionPoints: return Invocation{run(model, in.bigDataset(), pseudo), "", {{"000000.bin"}, {"limit"}}};
+    case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
+    case Case::OutputEqualsInput: return Invocation{run(model, good, good), "", {{"ds_good"}, {"input root"}}};
+    case Case::FullDisk:
+      return Invocation{run(model, good, pseudo), "ulimit -f 1; ", {{"000000.bin"}, {"disk full", "too large"}}};
+    default: break;
+  }
+  why = "unknown case";
+  return std::nullopt;
+}
+
 std::optional<Invocation> benchNetwork(Case c, const Inputs& in, const std::string&, std::string& why) {
   // Its one user file is the model (--model=PATH), read when the cpu pipeline benchmark starts.
   const auto with = [&](const std::string& model) {
@@ -689,6 +723,7 @@ const std::vector<ToolSpec>& tools() {
       {"smac_train", "", smacTrain},
       {"smac_score_model", "", smacScoreModel},
       {"smac_model_info", "", smacModelInfo},
+      {"smac_pseudo_label", "", smacPseudoLabel},
       {"smac_infer", "", smacInfer},
       {"smac_segment", "", smacSegment},
       {"smac_drop_in", "../examples", smacDropIn},

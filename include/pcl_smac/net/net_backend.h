@@ -23,7 +23,9 @@ struct NetInferenceOptions {
   /// instead of returning them to the system (process-wide, once; see docs/network.md,
   /// "Memory reuse"). Once any backend of the process has done so, it holds for all.
   bool keep_freed_memory = true;
-  static NetInferenceOptions reference() { return {false, false, false}; }
+  /// Also fill PixelPrediction::confidence (pseudo-labelling, diagnostics).
+  bool confidence = false;
+  static NetInferenceOptions reference() { return {false, false, false, false}; }
 };
 
 /// SmacNet behind SemanticBackend: predict() runs the network on a range image

@@ -20,6 +20,9 @@ struct PixelPrediction {
   int width = 0;
   int num_classes = 0;
   std::vector<int> semantic;          ///< H*W train id per pixel (argmax); 0 on empty pixels.
+  /// H*W probability (softmax) of the `semantic` class, 0 on empty pixels; empty unless the
+  /// backend was asked for it (it costs a softmax over the logits).
+  std::vector<float> confidence;
   std::vector<float> offset_xy;       ///< H*W*2 predicted (dx, dy) from the point to its instance centre, metres.
   int feature_dim = 0;                ///< F, width of `features` (0 when the backend has no SMA head).
   std::vector<float> features;        ///< H*W*F per-pixel features that SMA's attention MLP consumes.
