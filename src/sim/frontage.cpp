@@ -110,7 +110,8 @@ void Frontage::building(const Road& road, int side, float s0, float s1, float se
   const float zb = 0.8f;  // local z of the ground
   const float fy = -sg * depth / 2, ny = -sg;  // street facade and its outward normal (local y)
   // Main volume, an optional wing (L shape or recess) and the roof.
-  if (rng_.chance(0.35) && w > 10) {
+  const bool l_shaped = rng_.chance(0.35) && w > 10;
+  if (l_shaped) {
     const float cut = u(0.3, 0.6) * w, recess = u(1.0, 3.0);
     m_.addBox(pose, V3(-w / 2, std::min(fy - ny * recess, -fy), 0), V3(-w / 2 + cut, std::max(fy - ny * recess, -fy), zb + height), wall);
     m_.addBox(pose, V3(-w / 2 + cut, -depth / 2, 0), V3(w / 2, depth / 2, zb + height * u(0.7, 1.2)), wall);
@@ -139,6 +140,45 @@ void Frontage::building(const Road& road, int side, float s0, float s1, float se
         m_.addBox(pose, V3(x - 1.2f, std::min(fy + ny * 1.25f, fy + ny * 1.3f), b0 + 0.2f),
                   V3(x + 1.2f, std::max(fy + ny * 1.25f, fy + ny * 1.3f), b0 + 1.1f), wall);
       }
+    }
+  }
+  if (p_.facade_relief && !l_shaped) {
+    FacadeGrid grid{w, fy, ny, zb, height, floors, storey, col, shop};
+    facadeRelief(pose, grid, wall);
+  }
+}
+
+void Frontage::facadeRelief(const Eigen::Affine3f& pose, const FacadeGrid& g, std::uint32_t wall) {
+  // Its own stream (forked, not drawn from): the scene's other draws stay as they were.
+  constexpr std::uint64_t kFacadeReliefStream = 0xFACADE;
+  Rng r = rng_.fork(kFacadeReliefStream);
+  const auto ru = [&r](double a, double b) { return static_cast<float>(r.uniform(a, b)); };
+  // A slab proud of the facade by `proud` metres, between x0..x1 and z0..z1 (local frame).
+  const auto slab = [&](float x0, float x1, float z0, float z1, float proud) {
+    const float y0 = g.fy, y1 = g.fy + g.ny * proud;
+    m_.addBox(pose, V3(x0, std::min(y0, y1), z0), V3(x1, std::max(y0, y1), z1), wall);
+  };
+  const float x_lo = -g.w / 2, x_hi = g.w / 2;
+  if (r.chance(0.5)) slab(x_lo, x_hi, g.zb - 0.3f, g.zb + ru(0.4, 1.0), ru(0.04, 0.12));  // plinth
+  if (r.chance(0.5)) {  // string courses at the floor lines and a cornice under the roof line
+    const float band = ru(0.15, 0.35), proud = ru(0.08, 0.25);
+    for (int fl = 1; fl <= g.floors; ++fl) {
+      const float z = fl == g.floors ? g.zb + g.height - band : g.zb + fl * g.storey - 0.1f;
+      slab(x_lo, x_hi, z, z + band, fl == g.floors ? proud * 1.5f : proud);
+    }
+  }
+  const bool sills = r.chance(0.6), pilasters = r.chance(0.3);
+  const float sill_proud = ru(0.06, 0.15), sill_extra = ru(0.05, 0.15);
+  const float pilaster_half = ru(0.12, 0.25), pilaster_proud = ru(0.08, 0.25);
+  for (float x = x_lo + g.col / 2; x < x_hi - g.col / 2; x += g.col) {
+    if (sills)
+      for (int fl = g.shop ? 1 : 0; fl < g.floors; ++fl) {
+        const float z = g.zb + fl * g.storey + 0.9f;
+        slab(x - 0.65f - sill_extra, x + 0.65f + sill_extra, z - 0.07f, z, sill_proud);
+      }
+    if (pilasters) {
+      const float xb = x + g.col / 2;  // between this window column and the next
+      if (xb < x_hi - 0.3f) slab(xb - pilaster_half, xb + pilaster_half, g.zb - 0.3f, g.zb + g.height, pilaster_proud);
     }
   }
 }

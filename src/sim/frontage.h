@@ -31,6 +31,17 @@ class Frontage : public ScenePart {
   void buildingRow(int r, int side, float s0, float s1);
   /// One building between s0 and s1, `setback` metres behind the sidewalk.
   void building(const Road& road, int side, float s0, float s1, float setback);
+  /// The street facade of a box building, in the building's local frame: width `w` along x,
+  /// the facade plane at y = fy with outward normal (0, ny, 0), ground at local z = zb.
+  struct FacadeGrid {
+    float w, fy, ny, zb, height;
+    int floors;
+    float storey, col;  ///< floor height; spacing of the window columns
+    bool shop;          ///< ground floor of shop windows (no sills there)
+  };
+  /// Relief on a facade (SceneParams::facade_relief): a plinth, string courses and a cornice,
+  /// window sills, pilasters between the window columns, each present or not per building.
+  void facadeRelief(const Eigen::Affine3f& pose, const FacadeGrid& grid, std::uint32_t wall);
   /// A fence, hedge or wall along the outer edge of the sidewalk, `depth` metres behind it.
   void boundary(const Road& road, int side, float s0, float s1, float depth);
   /// A green chunk: a shrub band or a boundary, trees and bushes, a far row of trees or a

@@ -30,6 +30,9 @@ struct SceneParams {
   /// Blocks and groves 30-50 m behind the frontage of every street (the town behind the first
   /// row), added last: without it the rest of the scene is the same.
   bool backdrop = true;
+  /// Street facades of box buildings carry relief (plinths, string courses, cornices, window
+  /// sills, pilasters), from their own draws: without it the rest of the scene is the same.
+  bool facade_relief = true;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
 };
