@@ -88,7 +88,7 @@ segment kitti_00_000000 "Real KITTI frame (SemanticKITTI sequence 00, frame 0) a
   "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
 # The shipped model was fine-tuned on that frame's drive: the same recipe trained on the other
 # drive only shows what a user gets on a drive the model never saw (docs/model_card.md).
-cross="data/runs/ft_d/final_ema.smac"
+cross="data/runs/ft4_d/final_ema.smac"
 if [ -f "$cross" ]; then
   saved=("${model_args[@]}")
   model_args=(--model "$cross")
