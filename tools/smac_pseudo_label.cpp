@@ -1,5 +1,5 @@
 // smac_pseudo_label: pseudo-labels unlabelled scans with a model, for self-training.
-// Every scan goes through the whole pipeline (network, SMA, BFS, KNN vote), as smac_infer;
+// Every scan goes through the whole pipeline (network, SMA, BFS, KNN vote), as smac_infer, once;
 // points whose pixel's class probability is below --min-confidence are left unlabelled
 // (raw id 0, which training ignores). Writes the flat layout smac_train --finetune reads:
 // OUT/velodyne/NNNNNN.bin (the scan as read) and OUT/labels/NNNNNN.label, plus
@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <boost/program_options.hpp>
 
@@ -28,6 +31,30 @@ namespace po = boost::program_options;
 using namespace pcl_smac;
 
 namespace {
+/// The network behind the pipeline, keeping the per-pixel confidence of the last prediction,
+/// so that pseudo-labelling runs the network once per scan.
+class ConfidenceRecorder : public SemanticBackend {
+ public:
+  explicit ConfidenceRecorder(std::shared_ptr<SemanticBackend> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  SensorParams sensor() const override { return inner_->sensor(); }
+  PixelPrediction predict(const RangeImage& image) override {
+    PixelPrediction p = inner_->predict(image);
+    last_confidence_ = p.confidence;
+    return p;
+  }
+  bool hasSmaHead() const override { return inner_->hasSmaHead(); }
+  std::vector<float> smaAttentionLogits(const std::vector<float>& cell_features, std::size_t n) override {
+    return inner_->smaAttentionLogits(cell_features, n);
+  }
+  void setNumberOfThreads(int threads) override { inner_->setNumberOfThreads(threads); }
+  const std::vector<float>& lastConfidence() const { return last_confidence_; }
+
+ private:
+  std::shared_ptr<SemanticBackend> inner_;
+  std::vector<float> last_confidence_;
+};
+
 std::string numbered(int index) {
   char name[16];
   std::snprintf(name, sizeof name, "%06d", index);
@@ -67,7 +94,7 @@ int main(int argc, char** argv) {
     const net::ModelInfo info = loaded.info;
     net::NetInferenceOptions options;
     options.confidence = true;
-    auto backend = std::make_shared<net::NetBackend>(std::move(loaded), model, options);
+    auto backend = std::make_shared<ConfidenceRecorder>(std::make_shared<net::NetBackend>(std::move(loaded), model, options));
     backend->setNumberOfThreads(threads);
     const PanopticPipeline pipeline(backend, classes, net::pipelineParams(info), info.sensor);
     const RangeProjection projection(info.sensor);
@@ -94,11 +121,12 @@ int main(int argc, char** argv) {
         labels = readLabels(label_path, static_cast<long long>(cloud.size()));
       } else {
         labels = pipeline.segment(cloud).labels;
+        // The pipeline's projection again (cheap), for each point's pixel; the network ran once.
         const RangeImage image = projection.project(cloud, threads);
-        const PixelPrediction prediction = backend->predict(image);
+        const std::vector<float>& pixel_confidence = backend->lastConfidence();
         for (std::size_t i = 0; i < labels.size(); ++i) {
           const std::int32_t pixel = image.point_pixel[i];
-          const float confidence = pixel >= 0 ? prediction.confidence[static_cast<std::size_t>(pixel)] : 0.0f;
+          const float confidence = pixel >= 0 ? pixel_confidence[static_cast<std::size_t>(pixel)] : 0.0f;
           if (confidence < min_confidence) labels[i] = 0;
         }
         writeBin(scan_path, cloud);  // first: a label file marks a finished scan
