@@ -11,6 +11,10 @@ namespace pcl_smac::sim::detail {
 
 void Frontage::addSide(int r, int side) {
   const Road& road = scene_.roads[r];
+  if (r == 0 && layout_.terraced) {
+    terrace(r, side);
+    return;
+  }
   float s = road.s_begin;
   while (s < road.s_end) {
     const float len = u(12, 45);
@@ -89,6 +93,22 @@ void Frontage::buildingRow(int r, int side, float s0, float s1) {
   }
   if (setback > 2.5f && rng_.chance(0.5)) vegetation_.addShrubBand(road, side, s0, s1, setback - u(1.2, 2.0), setback - 0.2f);
   if (setback > 1.5f) for (float t = s0 + u(2, 8); t < s1; t += u(8, 18)) vegetation_.addTreeBehindSidewalk(road, side, t, setback * 0.5f);
+}
+
+void Frontage::terrace(int r, int side) {
+  const Road& road = scene_.roads[r];
+  float s = road.s_begin + u(0, 2);
+  while (s < road.s_end - 6) {
+    // On a curve, narrower buildings pulled back by their chord's sagitta follow the street.
+    const float kappa = std::abs(road.curvature);
+    const float w_max = kappa > 0 ? std::clamp(std::sqrt(8.0f * 0.2f / kappa), 6.0f, 22.0f) : 22.0f;
+    const float w = std::min(u(6, w_max), road.s_end - s);
+    if (w >= 6) building(road, side, s, s + w, u(0.0, 0.3) + w * w * kappa / 8.0f);
+    // Mostly wall to wall; now and then a passage or a gateway with a bush behind.
+    const float gap = rng_.chance(0.85) ? u(0, 0.2) : u(1.5, 4);
+    if (gap > 1.5f) vegetation_.addBush(road.point(s + w + gap / 2, (side == 0 ? -1.0f : 1.0f) * (road.corridorOffset(side) + u(2, 5))), u(0.6, 1.6));
+    s += w + gap;
+  }
 }
 
 void Frontage::building(const Road& road, int side, float s0, float s1, float setback) {

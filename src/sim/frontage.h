@@ -29,6 +29,9 @@ class Frontage : public ScenePart {
   /// Buildings side by side between s0 and s1 behind a front area (paved, fenced, or planted
   /// with shrubs and trees), with bushes in the wider gaps.
   void buildingRow(int r, int side, float s0, float s1);
+  /// A terraced street's side (SceneLayout::terraced): buildings wall to wall along the whole
+  /// street at the back edge of the sidewalk, with a passage now and then.
+  void terrace(int r, int side);
   /// One building between s0 and s1, `setback` metres behind the sidewalk.
   void building(const Road& road, int side, float s0, float s1, float setback);
   /// The street facade of a box building, in the building's local frame: width `w` along x,

@@ -82,6 +82,8 @@ void SceneParams::validate() const {
   check(moving_share >= 0.0 && moving_share <= 1.0, "moving_share must be in [0, 1]");
   check(intersection_probability >= 0.0 && intersection_probability <= 1.0, "intersection_probability must be in [0, 1]");
   check(curve_probability >= 0.0 && curve_probability <= 1.0, "curve_probability must be in [0, 1]");
+  check(marked_parking_share >= 0.0 && marked_parking_share <= 1.0, "marked_parking_share must be in [0, 1]");
+  check(terraced_street_share >= 0.0 && terraced_street_share <= 1.0, "terraced_street_share must be in [0, 1]");
   check(extent >= 20.0 && extent <= 1000.0, "extent must be in [20, 1000] metres");
 }
 

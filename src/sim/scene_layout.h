@@ -38,7 +38,10 @@ enum Raw : std::uint16_t {
 /// The state of one scene under construction.
 struct SceneLayout {
   SceneLayout(const SceneParams& scene_params, std::uint64_t scene_seed, Scene& built)
-      : params(scene_params), seed(scene_seed), rng(scene_seed), scene(built), mesh(built.static_mesh) {}
+      : params(scene_params), seed(scene_seed), rng(scene_seed), scene(built), mesh(built.static_mesh) {
+    constexpr std::uint64_t kTerracedStream = 0x7E4ACE;
+    terraced = rng.fork(kTerracedStream).chance(params.terraced_street_share);
+  }
 
   const SceneParams& params;
   std::uint64_t seed;
@@ -48,6 +51,8 @@ struct SceneLayout {
   OccupancyMap occupied;
   TerrainProfile terrain;
   int next_instance = 1;
+  /// The ego's street is a terraced street (SceneParams::terraced_street_share).
+  bool terraced = false;
 };
 
 /// Base of the generator's parts: the shared layout under short names, and the draws and

@@ -14,7 +14,8 @@ ClassShapeStatistics::ClassShapeStatistics(const SensorParams& projection, Shape
     : projection_(projection), options_(options) {
   if (!(options_.height_bin > 0.0) || options_.height_bins < 1 || !(options_.verticality_bin > 0.0) ||
       !(options_.roughness_bin > 0.0) || options_.roughness_bins < 1 || !(options_.range_tolerance > 0.0) ||
-      options_.min_neighbours < 3 || options_.min_neighbours > 9)
+      options_.min_neighbours < 3 || options_.min_neighbours > 9 || !(options_.distance_bin > 0.0) ||
+      options_.distance_bins < 1)
     throw Error("shape statistics: bad options (bins must be positive, 3 to 9 neighbours)");
 }
 
@@ -25,7 +26,8 @@ ClassShapeStatistics::Shape& ClassShapeStatistics::shapeOf(int train) {
     it = classes_
              .emplace(train, Shape{Histogram(options_.height_bin, options_.height_bins),
                                    Histogram(options_.verticality_bin, vertical_bins),
-                                   Histogram(options_.roughness_bin, options_.roughness_bins)})
+                                   Histogram(options_.roughness_bin, options_.roughness_bins),
+                                   Histogram(options_.distance_bin, options_.distance_bins)})
              .first;
   }
   return it->second;
@@ -41,7 +43,9 @@ void ClassShapeStatistics::add(const Cloud& cloud, const std::vector<std::uint32
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const int train = config.toTrain(semanticOf(labels[i]));
     if (train < 0 || !std::isfinite(cloud[i].z)) continue;
-    shapeOf(train).height.add(cloud[i].z + ground - options_.height_min);
+    Shape& shape = shapeOf(train);
+    shape.height.add(cloud[i].z + ground - options_.height_min);
+    shape.distance.add(std::hypot(static_cast<double>(cloud[i].x), static_cast<double>(cloud[i].y)));
   }
   Eigen::Vector3d pts[9];
   for (int r = 0; r < image.height; ++r)

@@ -26,6 +26,11 @@ void Streets::layOutRoads() {
   const float extent = static_cast<float>(p_.extent);
   Road main;
   drawCrossSection(main, kEgoStreet);
+  if (layout_.terraced)
+    for (int side = 0; side < 2; ++side) {
+      main.sidewalk_width[side] = u(1.5, 2.5);
+      main.verge_width[side] = 0.0f;
+    }
   main.curb_height = u(0.1, 0.16);
   if (rng_.chance(p_.curve_probability)) {
     const float turn = rng_.chance(0.5) ? 1.f : -1.f;
@@ -81,6 +86,11 @@ void Streets::addRoadSurface(int r) {
   const float lanes = road.lanesHalfWidth();
   const bool dashed_centre = rng_.chance(0.6);
   const bool centre_line = rng_.chance(0.75), edge_lines = rng_.chance(0.4);
+  // Whether each side's parking strip is marked: its own stream, so the rest stays the same.
+  constexpr std::uint64_t kParkingMarkStream = 0x9A4C;
+  Rng marks = rng_.fork(kParkingMarkStream);
+  bool marked[2];
+  for (bool& m : marked) m = marks.chance(p_.marked_parking_share);
   for (float s = road.s_begin; s < road.s_end - 1e-3f; s += ds) {
     const float s1 = std::min(s + ds, road.s_end);
     const float sm = (s + s1) / 2;
@@ -100,7 +110,7 @@ void Streets::addRoadSurface(int r) {
       const float sg = side == 0 ? -1.0f : 1.0f;
       const V2 mid_parking = road.point(sm, sg * (lanes + road.parking_width[side] / 2));
       if (road.parking_width[side] > 0)
-        quad(sg * lanes, sg * road.curbOffset(side), 0.0f, inCarriage(mid_parking, r, 0.0f) ? asphalt : parking);
+        quad(sg * lanes, sg * road.curbOffset(side), 0.0f, !marked[side] || inCarriage(mid_parking, r, 0.0f) ? asphalt : parking);
       const V2 mid_walk = road.point(sm, sg * (road.curbOffset(side) + road.sidewalk_width[side] / 2));
       if (inCarriage(mid_walk, r, 0.8f) || inCarriage(road.point(sm, sg * road.curbOffset(side)), r, 0.5f)) continue;
       if (road.verge_width[side] > 0) quad(sg * road.curbOffset(side), sg * road.walkOffset(side), curb + 0.01f, verge);
@@ -116,8 +126,8 @@ void Streets::addRoadSurface(int r) {
       quad(road.lane_width - 0.06f, road.lane_width + 0.06f, z, paint);
       quad(-road.lane_width - 0.06f, -road.lane_width + 0.06f, z, paint);
     }
-    if (edge_lines && road.parking_width[0] > 0) quad(-lanes + 0.05f, -lanes + 0.17f, z, paint);
-    if (edge_lines && road.parking_width[1] > 0) quad(lanes - 0.17f, lanes - 0.05f, z, paint);
+    if (edge_lines && marked[0] && road.parking_width[0] > 0) quad(-lanes + 0.05f, -lanes + 0.17f, z, paint);
+    if (edge_lines && marked[1] && road.parking_width[1] > 0) quad(lanes - 0.17f, lanes - 0.05f, z, paint);
   }
   // Zebra crossings and stop lines in front of each crossing street.
   for (int o = 0; o < static_cast<int>(scene_.roads.size()); ++o) {

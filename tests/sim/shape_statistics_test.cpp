@@ -54,6 +54,11 @@ TEST(ClassShapeStatistics, RoadIsFlatAndLowAndAFacadeIsVertical) {
   EXPECT_GT(wall_median, 0.5);  // the beams see the facade from the ground to 2.4 m
   EXPECT_LT(wall_median, 2.0);
   EXPECT_EQ(road.height.total() + wall.height.total(), cloud.size());
+  // The facade stands 12 m away (the 10-12.5 m bin); the road runs from the car out to it.
+  EXPECT_NEAR(*histogramQuantile(wall.distance, 0.1), 11.25, 1e-9);
+  EXPECT_NEAR(*histogramQuantile(wall.distance, 0.9), 11.25, 1e-9);
+  EXPECT_LT(*histogramQuantile(road.distance, 0.1), 5.0);
+  EXPECT_EQ(road.distance.total(), road.height.total());
   // The same cloud twice has the same shape: TV distance 0; a road against a wall: far apart.
   ClassShapeStatistics again(s);
   again.add(cloud, labels, config);

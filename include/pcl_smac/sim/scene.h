@@ -33,6 +33,15 @@ struct SceneParams {
   /// Street facades of box buildings carry relief (plinths, string courses, cornices, window
   /// sills, pilasters), from their own draws: without it the rest of the scene is the same.
   bool facade_relief = true;
+  /// Share of parallel-parking strips that are marked and surfaced as parking (labelled
+  /// parking, with an edge line where the street has them); the others are the street's own
+  /// asphalt, labelled road, as most kerbside parking in SemanticKITTI is. Drawn from their own
+  /// stream: the geometry and every other draw of the scene stay the same (1 = all marked).
+  double marked_parking_share = 0.3;
+  /// Chance that the ego's street is a terraced street: narrow sidewalks (1.5-2.5 m, no verge)
+  /// with an unbroken row of facades at their back edge on both sides, as in old town centres.
+  /// Drawn from its own stream, so the other scenes are the same (0 = never).
+  double terraced_street_share = 0.3;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
 };

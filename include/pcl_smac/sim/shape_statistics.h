@@ -1,8 +1,8 @@
 #pragma once
 /// \file shape_statistics.h
 /// The shape of each class, computed the same way on real and simulated labelled scans:
-/// the height profile of its points, the orientation of its local surfaces and their
-/// roughness. Local surfaces come from the range image the network sees: a pixel's 3 x 3
+/// the height profile of its points, how far from the sensor they lie, the orientation of its
+/// local surfaces and their roughness. Local surfaces come from the range image the network sees: a pixel's 3 x 3
 /// neighbourhood on the same surface (ranges within a tolerance) gives a plane fit whose
 /// normal and residual describe the surface there.
 
@@ -30,6 +30,8 @@ struct ShapeStatisticsOptions {
   double verticality_bin = 0.05;  ///< bin of |n_z| (0: vertical surface, 1: horizontal)
   double roughness_bin = 0.005;  ///< metres per roughness bin
   int roughness_bins = 40;       ///< roughness bins (the last one open-ended): 0 .. 0.2 m
+  double distance_bin = 2.5;     ///< metres per bin of horizontal distance from the sensor
+  int distance_bins = 20;        ///< distance bins (the last one open-ended): 0 .. 50 m
   double range_tolerance = 0.1;  ///< a neighbour is on the pixel's surface within this relative range
   int min_neighbours = 5;        ///< valid pixels of the 3 x 3 window (the centre included) for a plane fit
 };
@@ -37,6 +39,7 @@ struct ShapeStatisticsOptions {
 /// Height, surface orientation and roughness per train class of labelled scans.
 ///  - height: z of each point plus the projection's mount_height (height above the nominal
 ///    ground of the sensor frame);
+///  - distance: the horizontal distance of each point from the sensor, sqrt(x^2 + y^2);
 ///  - verticality: |n_z| of the least-squares plane through the pixel's 3 x 3 neighbours on the
 ///    same surface (1 for a road, 0 for a facade);
 ///  - roughness: the root mean square distance of those neighbours from the plane (the square
@@ -45,7 +48,7 @@ struct ShapeStatisticsOptions {
 class ClassShapeStatistics {
  public:
   struct Shape {
-    Histogram height, verticality, roughness;
+    Histogram height, verticality, roughness, distance;
   };
 
   /// Throws pcl_smac::Error for bad options.
