@@ -1,32 +1,26 @@
 // Marked and unmarked parking strips: an unmarked strip is the same surface labelled road, drawn
 // from its own stream, so the share changes the labels of the strips and nothing else.
 #include <algorithm>
-#include <array>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/error.h"
 #include "pcl_smac/sim/scene.h"
+#include "support/mesh_triangles.h"
+#include "test_support.h"
 
 namespace pcl_smac::sim {
 namespace {
 
 constexpr float kRoad = 40.0f, kParking = 44.0f, kLaneMarking = 60.0f;
 
-/// The scene's triangles (nine coordinates and the semantic tag), sorted, without lane
-/// markings (an unmarked strip has no edge line) and with parking written as `parking_as`.
-std::vector<std::array<float, 10>> trianglesOf(const TriangleMesh& m, float parking_as) {
-  std::vector<std::array<float, 10>> out;
-  for (std::size_t t = 0; t < m.triangleCount(); ++t) {
-    std::array<float, 10> k{};
-    for (int c = 0; c < 3; ++c) {
-      const std::uint32_t v = m.indices()[3 * t + static_cast<std::size_t>(c)];
-      for (int d = 0; d < 3; ++d) k[static_cast<std::size_t>(3 * c + d)] = m.vertices()[3 * v + d];
-    }
-    k[9] = static_cast<float>(m.tagOfTriangle(static_cast<std::uint32_t>(t)).semantic);
+/// The scene's triangles, sorted, without lane markings (an unmarked strip has no edge line)
+/// and with parking written as road.
+std::vector<pcl_smac_test::TriangleKey> asUnmarked(const TriangleMesh& m) {
+  std::vector<pcl_smac_test::TriangleKey> out;
+  for (pcl_smac_test::TriangleKey k : pcl_smac_test::sortedTriangles(m)) {
     if (k[9] == kLaneMarking) continue;
-    if (k[9] == kParking) k[9] = parking_as;
+    if (k[9] == kParking) k[9] = kRoad;
     out.push_back(k);
   }
   std::sort(out.begin(), out.end());
@@ -50,8 +44,8 @@ TEST(SceneParkingMarks, UnmarkedStripsAreTheSameSurfaceLabelledRoad) {
     EXPECT_EQ(a.thing_count, b.thing_count) << seed;
     EXPECT_EQ(a.moving.size(), b.moving.size()) << seed;
     EXPECT_EQ(parkingTriangles(b.static_mesh), 0u) << seed;
-    EXPECT_EQ(trianglesOf(a.static_mesh, kRoad), trianglesOf(b.static_mesh, kRoad)) << seed;
-    EXPECT_EQ(trianglesOf(a.static_mesh, kRoad), trianglesOf(c.static_mesh, kRoad)) << seed;
+    EXPECT_EQ(asUnmarked(a.static_mesh), asUnmarked(b.static_mesh)) << seed;
+    EXPECT_EQ(asUnmarked(a.static_mesh), asUnmarked(c.static_mesh)) << seed;
     marked_total += parkingTriangles(a.static_mesh);
     default_total += parkingTriangles(c.static_mesh);
   }
@@ -64,12 +58,7 @@ TEST(SceneParkingMarks, UnmarkedStripsAreTheSameSurfaceLabelledRoad) {
 TEST(SceneParkingMarks, ShareOutsideZeroToOneIsRefused) {
   SceneParams p;
   p.marked_parking_share = 1.5;
-  try {
-    generateScene(p, 1);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("marked_parking_share"), std::string::npos);
-  }
+  EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find("marked_parking_share"), std::string::npos);
 }
 
 }  // namespace

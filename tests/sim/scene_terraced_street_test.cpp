@@ -2,33 +2,22 @@
 // sidewalks. The choice comes from its own stream, so a scene that is not terraced is the scene
 // the generator makes without them.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "pcl_smac/core/error.h"
 #include "pcl_smac/sim/scene.h"
+#include "support/mesh_triangles.h"
+#include "test_support.h"
 
 namespace pcl_smac::sim {
 namespace {
 
-constexpr std::uint32_t kBuilding = 50;
+using pcl_smac_test::sortedTriangles;
 
-std::vector<std::array<float, 10>> trianglesOf(const TriangleMesh& m) {
-  std::vector<std::array<float, 10>> out(m.triangleCount());
-  for (std::size_t t = 0; t < out.size(); ++t) {
-    for (int c = 0; c < 3; ++c) {
-      const std::uint32_t v = m.indices()[3 * t + static_cast<std::size_t>(c)];
-      for (int d = 0; d < 3; ++d) out[t][static_cast<std::size_t>(3 * c + d)] = m.vertices()[3 * v + d];
-    }
-    out[t][9] = static_cast<float>(m.tagOfTriangle(static_cast<std::uint32_t>(t)).semantic);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
+constexpr std::uint32_t kBuilding = 50;
 
 /// Share of 2 m stretches of the ego's street within 40 m of the ego, both sides, covered by a
 /// building triangle that lies within 0.6 m behind the sidewalk's outer edge (a facade there).
@@ -67,7 +56,7 @@ TEST(SceneTerracedStreet, EachSceneIsEitherTheTerracedOneOrTheOneWithout) {
   double cover_terraced = 0.0, cover_plain = 0.0;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     const Scene a = generateScene(never, seed), b = generateScene(always, seed), c = generateScene(share, seed);
-    const auto ta = trianglesOf(a.static_mesh), tb = trianglesOf(b.static_mesh), tc = trianglesOf(c.static_mesh);
+    const auto ta = sortedTriangles(a.static_mesh), tb = sortedTriangles(b.static_mesh), tc = sortedTriangles(c.static_mesh);
     EXPECT_NE(ta, tb) << seed;
     const bool is_plain = tc == ta, is_terraced = tc == tb;
     EXPECT_TRUE(is_plain || is_terraced) << seed;
@@ -91,12 +80,7 @@ TEST(SceneTerracedStreet, EachSceneIsEitherTheTerracedOneOrTheOneWithout) {
 TEST(SceneTerracedStreet, ShareOutsideZeroToOneIsRefused) {
   SceneParams p;
   p.terraced_street_share = -0.1;
-  try {
-    generateScene(p, 1);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("terraced_street_share"), std::string::npos);
-  }
+  EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find("terraced_street_share"), std::string::npos);
 }
 
 }  // namespace
