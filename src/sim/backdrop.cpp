@@ -16,12 +16,13 @@ constexpr std::uint16_t kBuilding = 50, kVegetation = 70, kTrunk = 71;  // Seman
 float u(Rng& rng, double a, double b) { return static_cast<float>(rng.uniform(a, b)); }
 
 std::uint32_t surface(TriangleMesh& mesh, std::uint16_t semantic, float albedo, float no_return = 0.0f,
-                      float transmission = 0.0f) {
+                      float transmission = 0.0f, float depth_scatter = 0.0f) {
   SurfaceTag t;
   t.semantic = semantic;
   t.albedo = albedo;
   t.no_return = no_return;
   t.transmission = transmission;
+  t.depth_scatter = depth_scatter;
   return mesh.addTag(t);
 }
 
@@ -50,7 +51,7 @@ void block(const Road& road, int side, float s, float lateral, float width, cons
 void grove(const Road& road, int side, float s, float lateral, float width, const BackdropSite& site, Rng& rng,
            TriangleMesh& mesh) {
   const float sg = side == 0 ? -1.0f : 1.0f;
-  const std::uint32_t leaves = surface(mesh, kVegetation, u(rng, 0.33, 0.48), 0.03f, 0.1f);
+  const std::uint32_t leaves = surface(mesh, kVegetation, u(rng, 0.33, 0.48), 0.03f, 0.1f, site.foliage_depth_scatter);
   const std::uint32_t bark = surface(mesh, kTrunk, u(rng, 0.3, 0.42));
   for (float t = s - width / 2; t < s + width / 2;) {
     const float r = u(rng, 2.5, 5.0);

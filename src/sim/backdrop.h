@@ -27,6 +27,7 @@ struct BackdropSite {
   float near = 30.0f;             ///< Metres beyond the street's corridor where the backdrop starts.
   float far = 50.0f;              ///< ... and where the last of it starts.
   float vegetation_share = 0.35f;  ///< Share of groves among the backdrop's pieces.
+  float foliage_depth_scatter = 0.0f;  ///< SurfaceTag::depth_scatter of the groves' crowns.
 };
 
 /// Adds the backdrop of both sides of `road`, along its whole length, to `mesh`: pieces

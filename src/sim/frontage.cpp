@@ -61,6 +61,7 @@ void Frontage::addTownBehind() {
     return footprintClear(f, 0.5f) && reserve(f);
   };
   site.ground = [this](const V2& q) { return groundZ(q); };
+  site.foliage_depth_scatter = static_cast<float>(p_.foliage_depth_scatter);
   for (const Road& road : scene_.roads) addBackdrop(road, site, rng, m_);
 }
 

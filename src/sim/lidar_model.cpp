@@ -257,7 +257,11 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
         const float p_detect = 1.0f / (1.0f + std::exp((hit.distance - reach) / (0.05f * reach)));
         if (rnd.uniform(0, 2) > p_detect) continue;
       }
-      const float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
+      float range = hit.distance + static_cast<float>(sensor.range_noise_std) * rnd.normal(1);
+      if (tag.depth_scatter > 0.0f) {
+        const float u_depth = static_cast<float>(mix64(rnd.h[2] ^ 0xDE9711ull) & 0xFFFFu) * (1.0f / 65536.0f);
+        range -= tag.depth_scatter * std::log(1.0f - u_depth);
+      }
       if (range < min_range || range > max_range) continue;
       float remission = reflectivity * (1.0f + 0.15f * rnd.normal(2)) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
       remission = transfers.apply(tag.semantic, remission);

@@ -84,6 +84,7 @@ void SceneParams::validate() const {
   check(curve_probability >= 0.0 && curve_probability <= 1.0, "curve_probability must be in [0, 1]");
   check(marked_parking_share >= 0.0 && marked_parking_share <= 1.0, "marked_parking_share must be in [0, 1]");
   check(terraced_street_share >= 0.0 && terraced_street_share <= 1.0, "terraced_street_share must be in [0, 1]");
+  check(foliage_depth_scatter >= 0.0 && foliage_depth_scatter <= 1.0, "foliage_depth_scatter must be in [0, 1] metres");
   check(extent >= 20.0 && extent <= 1000.0, "extent must be in [20, 1000] metres");
 }
 

@@ -28,6 +28,7 @@ std::uint32_t ScenePart::stuff(std::uint16_t semantic, float albedo, float no_re
   t.albedo = std::clamp(albedo, 0.01f, 1.0f);
   t.no_return = no_return;
   t.transmission = transmission;
+  if (semantic == 70) t.depth_scatter = static_cast<float>(p_.foliage_depth_scatter);  // vegetation
   return m_.addTag(t);
 }
 

@@ -24,6 +24,9 @@ struct SurfaceTag {
   /// Probability that the ray goes on through the surface (glass, foliage, mesh fences) and
   /// returns from what is behind it.
   float transmission = 0.0f;
+  /// Mean depth (metres, exponentially distributed) behind the surface at which a return comes
+  /// back: the beam's footprint meets leaves at many depths inside a crown or hedge.
+  float depth_scatter = 0.0f;
 };
 
 /// Vertices, triangles and per-triangle tags. Builders take a transform from the

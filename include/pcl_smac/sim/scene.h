@@ -42,6 +42,10 @@ struct SceneParams {
   /// with an unbroken row of facades at their back edge on both sides, as in old town centres.
   /// Drawn from its own stream, so the other scenes are the same (0 = never).
   double terraced_street_share = 0.3;
+  /// Mean depth in metres (exponentially distributed) behind a vegetation surface at which its
+  /// returns come back (SurfaceTag::depth_scatter): real foliage is rougher than a blob's
+  /// surface. Per-ray draws, so 0 gives the same scan without it.
+  double foliage_depth_scatter = 0.1;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
 };
