@@ -48,7 +48,7 @@ void Frontage::addEndCap(int r, bool at_end) {
     m_.addBox(pose, V3(-depth / 2, -half, 0), V3(depth / 2, half, 0.8f + u(6, 20)), wall);
   } else {
     for (float y = -half; y < half; y += u(3, 6)) vegetation_.addTree(road.point(s, y), false);
-    const auto leaves = stuff(kVegetation, u(0.33, 0.48));
+    const auto leaves = foliage(u(0.33, 0.48));
     m_.addBlob(pose, V3(0, 0, 0.8f), V3(depth / 2, half, u(2, 4)), 4, 12, 0.3f, rng_, leaves);
   }
 }
@@ -98,11 +98,11 @@ void Frontage::buildingRow(int r, int side, float s0, float s1) {
 
 void Frontage::terrace(int r, int side) {
   const Road& road = scene_.roads[r];
+  // On a curve, narrower buildings pulled back by their chord's sagitta follow the street.
+  const float kappa = std::abs(road.curvature);
+  const float w_max = kappa > 0 ? std::clamp(std::sqrt(8.0f * 0.2f / kappa), 6.0f, 22.0f) : 22.0f;
   float s = road.s_begin + u(0, 2);
   while (s < road.s_end - 6) {
-    // On a curve, narrower buildings pulled back by their chord's sagitta follow the street.
-    const float kappa = std::abs(road.curvature);
-    const float w_max = kappa > 0 ? std::clamp(std::sqrt(8.0f * 0.2f / kappa), 6.0f, 22.0f) : 22.0f;
     const float w = std::min(u(6, w_max), road.s_end - s);
     if (w >= 6) building(road, side, s, s + w, u(0.0, 0.3) + w * w * kappa / 8.0f);
     // Mostly wall to wall; now and then a passage or a gateway with a bush behind.
@@ -211,7 +211,7 @@ void Frontage::boundary(const Road& road, int side, float s0, float s1, float de
   const int kind = pick < 0.35 ? 0 : (pick < 0.88 ? 1 : 2);
   const float h = kind == 1 ? (rng_.chance(0.25) ? u(1.8, 3.0) : u(0.7, 1.7)) : u(0.9, 2.0);
   const auto t = kind == 0 ? stuff(kFence, u(0.3, 0.5), 0.05f, 0.3f)
-                           : (kind == 1 ? stuff(kVegetation, u(0.35, 0.5)) : stuff(kOtherStructure, u(0.35, 0.5)));
+                           : (kind == 1 ? foliage(u(0.35, 0.5)) : stuff(kOtherStructure, u(0.35, 0.5)));
   const float step = 4.5f;
   for (float s = s0; s < s1 - 0.5f; s += step) {
     const float sm = s + std::min(step, s1 - s) / 2, half = std::min(step, s1 - s) / 2;

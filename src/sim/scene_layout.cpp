@@ -20,15 +20,25 @@ bool onAnyRoad(const std::vector<Road>& roads, const V2& q, int except, float ma
   return false;
 }
 
-}  // namespace
-
-std::uint32_t ScenePart::stuff(std::uint16_t semantic, float albedo, float no_return, float transmission) {
+/// A stuff surface's tag (albedo clamped to [0.01, 1]).
+SurfaceTag stuffTag(std::uint16_t semantic, float albedo, float no_return, float transmission) {
   SurfaceTag t;
   t.semantic = semantic;
   t.albedo = std::clamp(albedo, 0.01f, 1.0f);
   t.no_return = no_return;
   t.transmission = transmission;
-  if (semantic == 70) t.depth_scatter = static_cast<float>(p_.foliage_depth_scatter);  // vegetation
+  return t;
+}
+
+}  // namespace
+
+std::uint32_t ScenePart::stuff(std::uint16_t semantic, float albedo, float no_return, float transmission) {
+  return m_.addTag(stuffTag(semantic, albedo, no_return, transmission));
+}
+
+std::uint32_t ScenePart::foliage(float albedo, float no_return, float transmission) {
+  SurfaceTag t = stuffTag(kVegetation, albedo, no_return, transmission);
+  t.depth_scatter = static_cast<float>(p_.foliage_depth_scatter);
   return m_.addTag(t);
 }
 

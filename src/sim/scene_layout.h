@@ -66,6 +66,9 @@ class ScenePart {
   float u(double a, double b) { return static_cast<float>(rng_.uniform(a, b)); }
   /// Registers the tag of a stuff surface (albedo clamped to [0.01, 1]).
   std::uint32_t stuff(std::uint16_t semantic, float albedo, float no_return = 0.0f, float transmission = 0.0f);
+  /// Registers the tag of a vegetation surface: stuff(kVegetation, ...) whose returns scatter
+  /// in depth by SceneParams::foliage_depth_scatter.
+  std::uint32_t foliage(float albedo, float no_return = 0.0f, float transmission = 0.0f);
   /// The next thing instance id; throws pcl_smac::Error past 65534.
   std::uint16_t newInstance();
   /// A car's paint albedo (dark or mid).

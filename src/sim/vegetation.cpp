@@ -11,7 +11,7 @@ void Vegetation::addTree(const V2& c, bool on_sidewalk) {
   const float crown_base = rng_.chance(0.5) ? u(0.6, 1.8) : u(1.8, 3.5), crown_h = u(3.0, 8.0), crown_r = u(1.8, 4.5);
   const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), z, u(0, 6.28));
   m_.addBar(pose, V3(0, 0, -0.2f), V3(0, 0, crown_base + crown_h * 0.4f), trunk_r, 7, stuff(kTrunk, u(0.3, 0.42)));
-  const auto leaves = stuff(kVegetation, u(0.33, 0.48), 0.03f, 0.15f);
+  const auto leaves = foliage(u(0.33, 0.48), 0.03f, 0.15f);
   m_.addBlob(pose, V3(0, 0, crown_base + crown_h / 2), V3(crown_r, crown_r * u(0.8, 1.2), crown_h / 2), 5, 9, 0.45f,
              rng_, leaves);
   if (rng_.chance(0.4)) {  // a second lobe makes crowns irregular
@@ -32,14 +32,14 @@ void Vegetation::addBush(const V2& c, float size) {
   if (!free(f) || inCorridor(c, -1, 0.2f + size)) return;
   occupy(f);
   const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), groundZ(c), u(0, 6.28));
-  const auto leaves = stuff(kVegetation, u(0.33, 0.48));
+  const auto leaves = foliage(u(0.33, 0.48));
   const float half_height = size * u(0.5, 0.9), half_width = size * u(0.6, 1.0);
   m_.addBlob(pose, V3(0, 0, size * 0.5f), V3(size, half_width, half_height), 4, 7, 0.4f, rng_, leaves);
 }
 
 void Vegetation::addShrubBand(const Road& road, int side, float s0, float s1, float d0, float d1) {
   const float sg = side == 0 ? -1.0f : 1.0f;
-  const auto leaves = stuff(kVegetation, u(0.33, 0.48), 0.03f, 0.1f);
+  const auto leaves = foliage(u(0.33, 0.48), 0.03f, 0.1f);
   const float h = u(0.5, 1.5);
   for (float s = s0 + u(0, 1); s < s1 - 1.0f;) {
     const float len = u(2.5, 5.0);
