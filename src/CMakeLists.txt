@@ -57,7 +57,7 @@ if(PCL_SMAC_WITH_SIM)
   pcl_smac_library(pcl_smac_sim sim
     SOURCES
       sim/backdrop.cpp sim/domain_randomization.cpp sim/lidar_model.cpp sim/mesh.cpp
-      sim/ray_caster.cpp sim/road.cpp sim/scan_statistics.cpp sim/shape_statistics.cpp
+      sim/ray_caster.cpp sim/remission_texture.cpp sim/road.cpp sim/scan_statistics.cpp sim/shape_statistics.cpp
       sim/simulator.cpp sim/thing_models.cpp
       # the scene generator: the shared layout, then one file per part of a scene
       sim/scene_generator.cpp sim/scene_layout.cpp sim/occupancy_map.cpp sim/terrain_profile.cpp

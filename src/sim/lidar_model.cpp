@@ -9,6 +9,7 @@
 #include "pcl_smac/sim/random.h"
 #include "pcl_smac/sim/ray_caster.h"
 #include "pcl_smac/sim/scene.h"
+#include "remission_texture.h"
 
 namespace pcl_smac::sim {
 namespace {
@@ -263,7 +264,14 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
         range -= tag.depth_scatter * std::log(1.0f - u_depth);
       }
       if (range < min_range || range > max_range) continue;
-      float remission = reflectivity * (1.0f + 0.15f * rnd.normal(2)) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
+      // The surface's per-return noise; on stuff also the scene's slow field over the
+      // surface, evaluated where the ray hit it.
+      float relative = tag.speckle * rnd.normal(2);
+      if (tag.instance == 0 && scene.stuff_texture > 0.0f) {
+        const Eigen::Vector3f at = rays[k].origin + rays[k].direction * hit.distance;
+        relative += scene.stuff_texture * detail::remissionTexture(at, scene.stuff_texture_scale, scene.texture_seed);
+      }
+      float remission = reflectivity * (1.0f + relative) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
       remission = transfers.apply(tag.semantic, remission);
       remission = std::round(std::clamp(remission, 0.0f, 1.0f) * 100.0f) / 100.0f;  // KITTI stores 0.01 steps
       Eigen::Vector3f q = fire.origin + fire.direction * range;

@@ -145,6 +145,7 @@ void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32
   std::vector<int> point_train(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i) point_train[i] = config.toTrain(semanticOf(labels[i]));
   addRayDrop(image, point_train);
+  if (!labels.empty()) addNeighbourCorrelation(image, point_train);
 
   const std::vector<LaserRun> runs = splitLaserRuns(cloud);
   if (runs.size() == static_cast<std::size_t>(options_.lasers)) {
@@ -177,6 +178,31 @@ void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32
   if (scans_ == 0) first_image_ = std::move(image);
   ++scans_;
   labelled_scans_ += !labels.empty();
+}
+
+double NeighbourCorrelation::value() const {
+  if (n < 2) return 0.0;
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cov = sab - sa * sb / n;
+  return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
+}
+
+std::map<int, double> RangeImageStatistics::classNeighbourCorrelation() const {
+  std::map<int, double> out;
+  for (const auto& [train, sums] : class_neighbours_) out[train] = sums.value();
+  return out;
+}
+
+void RangeImageStatistics::addNeighbourCorrelation(const RangeImage& image, const std::vector<int>& point_train) {
+  for (int r = 0; r < image.height; ++r)
+    for (int c = 0; c + 1 < image.width; ++c) {
+      const std::int32_t p = image.pixel_point[image.index(r, c)], q = image.pixel_point[image.index(r, c + 1)];
+      if (p < 0 || q < 0) continue;
+      const int train = point_train[static_cast<std::size_t>(p)];
+      if (train < 0 || train != point_train[static_cast<std::size_t>(q)]) continue;
+      const double ra = image.range[image.index(r, c)], rb = image.range[image.index(r, c + 1)];
+      if (std::abs(ra - rb) > options_.drop_range_tolerance * 0.5 * (ra + rb)) continue;
+      class_neighbours_[train].add(image.remission[image.index(r, c)], image.remission[image.index(r, c + 1)]);
+    }
 }
 
 void RangeImageStatistics::addRayDrop(const RangeImage& image, const std::vector<int>& point_train) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/sim/random.h"
 #include "pcl_smac/sim/scene.h"
 
 #include "frontage.h"
@@ -85,6 +86,11 @@ void SceneParams::validate() const {
   check(marked_parking_share >= 0.0 && marked_parking_share <= 1.0, "marked_parking_share must be in [0, 1]");
   check(terraced_street_share >= 0.0 && terraced_street_share <= 1.0, "terraced_street_share must be in [0, 1]");
   check(foliage_depth_scatter >= 0.0 && foliage_depth_scatter <= 1.0, "foliage_depth_scatter must be in [0, 1] metres");
+  check(stuff_remission_texture >= 0.0 && stuff_remission_texture <= 1.0, "stuff_remission_texture must be in [0, 1]");
+  check(stuff_remission_texture_scale >= 0.1 && stuff_remission_texture_scale <= 100.0,
+        "stuff_remission_texture_scale must be in [0.1, 100] metres");
+  check(stuff_remission_speckle >= 0.0 && stuff_remission_speckle <= 1.0, "stuff_remission_speckle must be in [0, 1]");
+  check(foliage_remission_speckle >= 0.0 && foliage_remission_speckle <= 1.0, "foliage_remission_speckle must be in [0, 1]");
   check(extent >= 20.0 && extent <= 1000.0, "extent must be in [20, 1000] metres");
 }
 
@@ -106,6 +112,9 @@ Scene generateScene(const SceneParams& params, std::uint64_t seed, double ego_sp
   params.validate();
   Scene scene;
   SceneBuilder(params, seed, ego_speed, ego_travel, scene).build();
+  scene.stuff_texture = static_cast<float>(params.stuff_remission_texture);
+  scene.stuff_texture_scale = static_cast<float>(params.stuff_remission_texture_scale);
+  scene.texture_seed = mix64(seed ^ 0x7E47A5EDull);
   return scene;
 }
 

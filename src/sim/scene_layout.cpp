@@ -33,12 +33,21 @@ SurfaceTag stuffTag(std::uint16_t semantic, float albedo, float no_return, float
 }  // namespace
 
 std::uint32_t ScenePart::stuff(std::uint16_t semantic, float albedo, float no_return, float transmission) {
-  return m_.addTag(stuffTag(semantic, albedo, no_return, transmission));
+  SurfaceTag t = stuffTag(semantic, albedo, no_return, transmission);
+  t.speckle = static_cast<float>(p_.stuff_remission_speckle);
+  return m_.addTag(t);
 }
 
 std::uint32_t ScenePart::foliage(float albedo, float no_return, float transmission) {
   SurfaceTag t = stuffTag(kVegetation, albedo, no_return, transmission);
   t.depth_scatter = static_cast<float>(p_.foliage_depth_scatter);
+  t.speckle = static_cast<float>(p_.foliage_remission_speckle);
+  return m_.addTag(t);
+}
+
+std::uint32_t ScenePart::grass(float albedo) {
+  SurfaceTag t = stuffTag(kTerrain, albedo, 0.0f, 0.0f);
+  t.speckle = static_cast<float>(p_.foliage_remission_speckle);
   return m_.addTag(t);
 }
 

@@ -69,6 +69,9 @@ class ScenePart {
   /// Registers the tag of a vegetation surface: stuff(kVegetation, ...) whose returns scatter
   /// in depth by SceneParams::foliage_depth_scatter.
   std::uint32_t foliage(float albedo, float no_return = 0.0f, float transmission = 0.0f);
+  /// Registers the tag of a grass surface (terrain) with the foliage's per-return remission
+  /// noise: its returns come from blades at many angles.
+  std::uint32_t grass(float albedo);
   /// The next thing instance id; throws pcl_smac::Error past 65534.
   std::uint16_t newInstance();
   /// A car's paint albedo (dark or mid).

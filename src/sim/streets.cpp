@@ -80,7 +80,7 @@ void Streets::addRoadSurface(int r) {
   const auto parking = stuff(kParking, u(0.36, 0.46));
   const auto walk = stuff(kSidewalk, u(0.38, 0.48));
   const auto paint = stuff(kLaneMarking, u(0.55, 0.7));
-  const auto verge = stuff(kTerrain, u(0.36, 0.46));
+  const auto verge = grass(u(0.36, 0.46));
   const float ds = std::abs(road.curvature) > 0 ? 2.0f : 4.0f;
   const float curb = road.curb_height;
   const float lanes = road.lanesHalfWidth();
@@ -153,7 +153,7 @@ void Streets::addTerrain() {
   const float x0 = std::min(-e, a.x() - e * 0.5f), x1 = std::max(e, a.x() + e * 0.5f);
   const float y0 = std::min(-e, a.y() - e * 0.5f), y1 = std::max(e, a.y() + e * 0.5f);
   const int nx = std::max(8, static_cast<int>((x1 - x0) / 3.5f)), ny = std::max(8, static_cast<int>((y1 - y0) / 3.5f));
-  const auto grass = stuff(kTerrain, u(0.36, 0.46));
+  const auto grass = this->grass(u(0.36, 0.46));
   m_.addHeightField(x0, y0, x1, y1, nx, ny, [this](float x, float y) { return layout_.terrain.height(scene_.roads, x, y); }, grass);
 }
 

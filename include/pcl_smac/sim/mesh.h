@@ -27,6 +27,8 @@ struct SurfaceTag {
   /// Mean depth (metres, exponentially distributed) behind the surface at which a return comes
   /// back: the beam's footprint meets leaves at many depths inside a crown or hedge.
   float depth_scatter = 0.0f;
+  /// Relative standard deviation of the remission noise of each return from the surface.
+  float speckle = 0.15f;
 };
 
 /// Vertices, triangles and per-triangle tags. Builders take a transform from the

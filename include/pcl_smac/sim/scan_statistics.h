@@ -108,6 +108,21 @@ struct RayDropBin {
   double rate() const { return returned + dropped ? static_cast<double>(dropped) / (returned + dropped) : 0.0; }
 };
 
+/// Sums for the correlation of the remission of neighbouring pixels (a, b).
+struct NeighbourCorrelation {
+  double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  void add(double a, double b) {
+    n += 1;
+    sa += a;
+    sb += b;
+    saa += a * a;
+    sbb += b * b;
+    sab += a * b;
+  }
+  /// Pearson correlation, 0 with fewer than two pairs or no variance.
+  double value() const;
+};
+
 /// Settings of RangeImageStatistics.
 struct RangeImageStatisticsOptions {
   /// Lasers per scan: the per-laser statistics use the scans that split into exactly this
@@ -133,7 +148,10 @@ struct RangeImageStatisticsOptions {
 ///    a row (cyclic in azimuth) whose valid neighbours on both sides agree in range within
 ///    drop_range_tolerance is that many dropped rays at the neighbours' mean range; every
 ///    valid pixel is a returned ray at its own range. Longer runs (sky, out of range, laser
-///    gaps between rows) and runs at depth edges are not counted.
+///    gaps between rows) and runs at depth edges are not counted;
+///  - remission texture per train class of labelled scans: the correlation of the remission
+///    of horizontally adjacent pixels of the same class whose ranges agree within
+///    drop_range_tolerance (near 1 for a smooth surface, near 0 for speckle).
 /// Remission is the stored intensity times the projection's intensity_scale.
 class RangeImageStatistics {
  public:
@@ -170,9 +188,12 @@ class RangeImageStatistics {
   /// Ray drop per train id of labelled scans, all ranges: a dropped run counts for the class
   /// of its nearer neighbour, a returned ray for its own class.
   const std::map<int, RayDropBin>& classRayDrop() const { return class_ray_drop_; }
+  /// Neighbour remission correlation per train id (labelled scans).
+  std::map<int, double> classNeighbourCorrelation() const;
 
  private:
   void addRayDrop(const RangeImage& image, const std::vector<int>& point_train);
+  void addNeighbourCorrelation(const RangeImage& image, const std::vector<int>& point_train);
   RangeProjection projection_;
   RangeImageStatisticsOptions options_;
   std::size_t scans_ = 0, labelled_scans_ = 0, laser_scans_ = 0;
@@ -185,6 +206,7 @@ class RangeImageStatistics {
   std::map<int, std::size_t> class_zero_;
   std::vector<RayDropBin> ray_drop_;
   std::map<int, RayDropBin> class_ray_drop_;
+  std::map<int, NeighbourCorrelation> class_neighbours_;
 };
 
 /// The thresholds of the realism report (simulated against real).

@@ -46,6 +46,17 @@ struct SceneParams {
   /// returns come back (SurfaceTag::depth_scatter): real foliage is rougher than a blob's
   /// surface. Per-ray draws, so 0 gives the same scan without it.
   double foliage_depth_scatter = 0.1;
+  /// Strength (relative standard deviation) of the slow reflectivity variation over stuff
+  /// surfaces (ground, facades, vegetation, poles): a smooth random field over world space
+  /// with lattice spacing `stuff_remission_texture_scale`, fixed per scene, so that
+  /// neighbouring returns are alike as on real surfaces. 0 = none.
+  double stuff_remission_texture = 0.14;
+  double stuff_remission_texture_scale = 2.0;  ///< Metres between the field's lattice nodes.
+  /// Per-return relative remission noise (SurfaceTag::speckle) of stuff surfaces, and of
+  /// vegetation and grass, whose returns come from leaves and blades at many angles (things
+  /// keep 0.15). With both 0.15 and no texture the scans are those before the texture.
+  double stuff_remission_speckle = 0.07;
+  double foliage_remission_speckle = 0.22;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
 };
@@ -70,6 +81,11 @@ struct Scene {
   float ego_speed = 0.0f;
   /// Number of thing instances (instance ids run from 1 to thing_count).
   int thing_count = 0;
+  /// The slow remission field of stuff surfaces, from SceneParams: its strength, lattice
+  /// spacing and seed (one per scene, so the frames of a drive see the same surfaces).
+  float stuff_texture = 0.0f;
+  float stuff_texture_scale = 2.0f;
+  std::uint64_t texture_seed = 0;
   /// Ground pose (z = 0) of the ego at time t: x forward along the lane.
   Eigen::Affine3f egoPoseAt(double t) const;
 };

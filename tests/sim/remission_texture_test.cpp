@@ -1,0 +1,80 @@
+// Remission texture: stuff surfaces get a slow random field over world space and less
+// per-return noise, so neighbouring returns of a road or a facade are alike as on real
+// surfaces; the geometry and the things are untouched.
+#include <gtest/gtest.h>
+
+#include "pcl_smac/core/class_config.h"
+#include "pcl_smac/sim/scan_statistics.h"
+#include "pcl_smac/sim/simulator.h"
+#include "test_support.h"
+
+namespace pcl_smac::sim {
+namespace {
+
+SimulatorParams untextured() {
+  SimulatorParams p;
+  p.scene.stuff_remission_texture = 0.0;
+  p.scene.stuff_remission_speckle = 0.15;
+  p.scene.foliage_remission_speckle = 0.15;
+  return p;
+}
+
+TEST(StuffRemissionTexture, NeighbouringStuffReturnsAreAlikeAndNothingElseMoves) {
+  const ClassConfig config = ClassConfig::loadDefault();
+  const SimulatorParams with;
+  const SimulatorParams without = untextured();
+  RangeImageStatistics stats_with(with.sensor), stats_without(without.sensor);
+  std::size_t thing_points = 0;
+  for (std::uint64_t seed = 5; seed <= 6; ++seed) {
+    const SimulatedScan a = Simulator(with).scan(seed), b = Simulator(without).scan(seed);
+    ASSERT_EQ(a.labels, b.labels) << seed;  // the same rays return, from the same surfaces
+    ASSERT_EQ(a.cloud.size(), b.cloud.size()) << seed;
+    for (std::size_t i = 0; i < a.cloud.size(); ++i) {
+      ASSERT_EQ(a.cloud[i].getVector3fMap(), b.cloud[i].getVector3fMap()) << seed << " point " << i;
+      if (instanceOf(a.labels[i]) == 0) continue;
+      ASSERT_EQ(a.cloud[i].intensity, b.cloud[i].intensity) << seed << " point " << i;  // things keep theirs
+      ++thing_points;
+    }
+    stats_with.add(a.cloud, a.labels, config);
+    stats_without.add(b.cloud, b.labels, config);
+  }
+  EXPECT_GT(thing_points, 1000u);
+  const auto cw = stats_with.classNeighbourCorrelation(), co = stats_without.classNeighbourCorrelation();
+  for (const std::uint32_t raw : {40u, 48u, 50u}) {  // road, sidewalk, building
+    const int t = config.toTrain(raw);
+    const std::string name = config.trainName(t);
+    ASSERT_TRUE(cw.count(t) && co.count(t)) << name;
+    // Without the texture the per-return noise is most of a surface's variation.
+    EXPECT_GT(cw.at(t), co.at(t) + 0.1) << name << ": " << cw.at(t) << " against " << co.at(t);
+    if (raw != 50u) {
+      EXPECT_GT(cw.at(t), 0.7) << name << ": " << cw.at(t);
+    }
+  }
+}
+
+TEST(StuffRemissionTexture, OutOfRangeIsRefused) {
+  for (const char* knob : {"stuff_remission_texture", "stuff_remission_texture_scale", "stuff_remission_speckle",
+                           "foliage_remission_speckle"}) {
+    SceneParams p;
+    if (std::string(knob) == "stuff_remission_texture") p.stuff_remission_texture = -0.1;
+    if (std::string(knob) == "stuff_remission_texture_scale") p.stuff_remission_texture_scale = 0.0;
+    if (std::string(knob) == "stuff_remission_speckle") p.stuff_remission_speckle = 1.5;
+    if (std::string(knob) == "foliage_remission_speckle") p.foliage_remission_speckle = -1.0;
+    EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find(knob), std::string::npos) << knob;
+  }
+}
+
+TEST(NeighbourCorrelation, IsPearsonOverThePairs) {
+  NeighbourCorrelation same, opposite, none;
+  for (int i = 0; i < 10; ++i) {
+    same.add(0.1 * i, 0.1 * i + 0.05);
+    opposite.add(0.1 * i, 1.0 - 0.1 * i);
+  }
+  EXPECT_NEAR(same.value(), 1.0, 1e-9);
+  EXPECT_NEAR(opposite.value(), -1.0, 1e-9);
+  none.add(0.3, 0.4);
+  EXPECT_EQ(none.value(), 0.0);  // fewer than two pairs
+}
+
+}  // namespace
+}  // namespace pcl_smac::sim
