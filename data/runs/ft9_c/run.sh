@@ -1,5 +1,5 @@
 #!/bin/bash
-# Cross-drive recipe (as ft4_c / ft4_d / ft6_*) from run f9's weight average, the simulator with the stuff remission texture.
+# Cross-drive recipe (as ft4_c / ft4_d / ft6_*) from run f9's weight average; this one script ran both ft9_c and ft9_d, the simulator with the stuff remission texture.
 # The model of each run is final_ema.smac, fixed before any score.
 set -e
 cd /work/main
