@@ -36,7 +36,7 @@ void block(const Road& road, int side, float s, float lateral, float width, cons
   const float yaw = road.headingAt(s) + u(rng, -0.15, 0.15);
   if (!site.claim(c, V2(width / 2, depth / 2), yaw)) return;
   const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), site.ground(c) - 0.5f, yaw);
-  const std::uint32_t wall = surface(mesh, kBuilding, u(rng, 0.4, 0.62), 0.0f, 0.0f, 0.0f, site.stuff_speckle);
+  const std::uint32_t wall = surface(mesh, kBuilding, u(rng, 0.4, 0.62), 0.0f, 0.0f, 0.0f, site.wall_speckle);
   const float storey = u(rng, 2.8, 3.3);
   const auto height = [&]() { return 0.5f + storey * static_cast<float>(rng.normalClamped(3.0, 1.2, 2, 6)); };
   if (width > 12.0f && rng.chance(0.5)) {
@@ -54,7 +54,7 @@ void grove(const Road& road, int side, float s, float lateral, float width, cons
   const float sg = side == 0 ? -1.0f : 1.0f;
   const std::uint32_t leaves = surface(mesh, kVegetation, u(rng, 0.33, 0.48), 0.03f, 0.1f, site.foliage_depth_scatter,
                                           site.foliage_speckle);
-  const std::uint32_t bark = surface(mesh, kTrunk, u(rng, 0.3, 0.42), 0.0f, 0.0f, 0.0f, site.stuff_speckle);
+  const std::uint32_t bark = surface(mesh, kTrunk, u(rng, 0.3, 0.42), 0.0f, 0.0f, 0.0f, site.bark_speckle);
   for (float t = s - width / 2; t < s + width / 2;) {
     const float r = u(rng, 2.5, 5.0);
     const V2 c = road.point(t + r, sg * (lateral + u(rng, 0, 12)));

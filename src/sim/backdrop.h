@@ -28,8 +28,9 @@ struct BackdropSite {
   float far = 50.0f;              ///< ... and where the last of it starts.
   float vegetation_share = 0.35f;  ///< Share of groves among the backdrop's pieces.
   float foliage_depth_scatter = 0.0f;  ///< SurfaceTag::depth_scatter of the groves' crowns.
-  float stuff_speckle = 0.15f;         ///< SurfaceTag::speckle of walls and bark ...
-  float foliage_speckle = 0.15f;       ///< ... and of the crowns.
+  float wall_speckle = 0.15f;          ///< SurfaceTag::speckle of the walls,
+  float bark_speckle = 0.15f;          ///< of the trunks
+  float foliage_speckle = 0.15f;       ///< and of the crowns.
 };
 
 /// Adds the backdrop of both sides of `road`, along its whole length, to `mesh`: pieces

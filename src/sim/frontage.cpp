@@ -62,7 +62,8 @@ void Frontage::addTownBehind() {
   };
   site.ground = [this](const V2& q) { return groundZ(q); };
   site.foliage_depth_scatter = static_cast<float>(p_.foliage_depth_scatter);
-  site.stuff_speckle = static_cast<float>(p_.stuff_remission_speckle);
+  site.wall_speckle = static_cast<float>(p_.facade_remission_speckle);
+  site.bark_speckle = static_cast<float>(p_.bark_remission_speckle);
   site.foliage_speckle = static_cast<float>(p_.foliage_remission_speckle);
   for (const Road& road : scene_.roads) addBackdrop(road, site, rng, m_);
 }

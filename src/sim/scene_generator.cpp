@@ -91,7 +91,21 @@ void SceneParams::validate() const {
         "stuff_remission_texture_scale must be in [0.1, 100] metres");
   check(stuff_remission_speckle >= 0.0 && stuff_remission_speckle <= 1.0, "stuff_remission_speckle must be in [0, 1]");
   check(foliage_remission_speckle >= 0.0 && foliage_remission_speckle <= 1.0, "foliage_remission_speckle must be in [0, 1]");
+  check(grass_remission_speckle >= 0.0 && grass_remission_speckle <= 1.0, "grass_remission_speckle must be in [0, 1]");
+  check(facade_remission_speckle >= 0.0 && facade_remission_speckle <= 1.0, "facade_remission_speckle must be in [0, 1]");
+  check(fence_remission_speckle >= 0.0 && fence_remission_speckle <= 1.0, "fence_remission_speckle must be in [0, 1]");
+  check(bark_remission_speckle >= 0.0 && bark_remission_speckle <= 1.0, "bark_remission_speckle must be in [0, 1]");
+  check(pole_remission_speckle >= 0.0 && pole_remission_speckle <= 1.0, "pole_remission_speckle must be in [0, 1]");
   check(extent >= 20.0 && extent <= 1000.0, "extent must be in [20, 1000] metres");
+}
+
+double SceneParams::stuffSpeckle(std::uint16_t semantic) const {
+  using namespace detail;
+  if (semantic == kBuilding) return facade_remission_speckle;
+  if (semantic == kFence) return fence_remission_speckle;
+  if (semantic == kTrunk) return bark_remission_speckle;
+  if (semantic == kPole) return pole_remission_speckle;
+  return stuff_remission_speckle;
 }
 
 Eigen::Affine3f MovingThing::poseAt(const std::vector<Road>& roads, double t) const {

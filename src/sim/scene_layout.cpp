@@ -34,7 +34,7 @@ SurfaceTag stuffTag(std::uint16_t semantic, float albedo, float no_return, float
 
 std::uint32_t ScenePart::stuff(std::uint16_t semantic, float albedo, float no_return, float transmission) {
   SurfaceTag t = stuffTag(semantic, albedo, no_return, transmission);
-  t.speckle = static_cast<float>(p_.stuff_remission_speckle);
+  t.speckle = static_cast<float>(p_.stuffSpeckle(semantic));
   return m_.addTag(t);
 }
 
@@ -47,7 +47,7 @@ std::uint32_t ScenePart::foliage(float albedo, float no_return, float transmissi
 
 std::uint32_t ScenePart::grass(float albedo) {
   SurfaceTag t = stuffTag(kTerrain, albedo, 0.0f, 0.0f);
-  t.speckle = static_cast<float>(p_.foliage_remission_speckle);
+  t.speckle = static_cast<float>(p_.grass_remission_speckle);
   return m_.addTag(t);
 }
 

@@ -64,13 +64,14 @@ class ScenePart {
 
   /// Uniform in [a, b) from the scene's stream.
   float u(double a, double b) { return static_cast<float>(rng_.uniform(a, b)); }
-  /// Registers the tag of a stuff surface (albedo clamped to [0.01, 1]).
+  /// Registers the tag of a stuff surface (albedo clamped to [0.01, 1]), with the speckle
+  /// of its class (SceneParams::stuffSpeckle).
   std::uint32_t stuff(std::uint16_t semantic, float albedo, float no_return = 0.0f, float transmission = 0.0f);
   /// Registers the tag of a vegetation surface: stuff(kVegetation, ...) whose returns scatter
   /// in depth by SceneParams::foliage_depth_scatter.
   std::uint32_t foliage(float albedo, float no_return = 0.0f, float transmission = 0.0f);
-  /// Registers the tag of a grass surface (terrain) with the foliage's per-return remission
-  /// noise: its returns come from blades at many angles.
+  /// Registers the tag of a grass surface (terrain) with SceneParams::grass_remission_speckle:
+  /// its returns come from blades at many angles.
   std::uint32_t grass(float albedo);
   /// The next thing instance id; throws pcl_smac::Error past 65534.
   std::uint16_t newInstance();

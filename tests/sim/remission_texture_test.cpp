@@ -1,6 +1,9 @@
 // Remission texture: stuff surfaces get a slow random field over world space and less
 // per-return noise, so neighbouring returns of a road or a facade are alike as on real
 // surfaces; the geometry and the things are untouched.
+#include <map>
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/class_config.h"
@@ -16,6 +19,11 @@ SimulatorParams untextured() {
   p.scene.stuff_remission_texture = 0.0;
   p.scene.stuff_remission_speckle = 0.15;
   p.scene.foliage_remission_speckle = 0.15;
+  p.scene.grass_remission_speckle = 0.15;
+  p.scene.facade_remission_speckle = 0.15;
+  p.scene.fence_remission_speckle = 0.15;
+  p.scene.bark_remission_speckle = 0.15;
+  p.scene.pole_remission_speckle = 0.15;
   return p;
 }
 
@@ -52,14 +60,43 @@ TEST(StuffRemissionTexture, NeighbouringStuffReturnsAreAlikeAndNothingElseMoves)
   }
 }
 
+TEST(StuffRemissionSpeckle, EachKindOfStuffSurfaceGetsItsOwn) {
+  SceneParams p;
+  p.stuff_remission_speckle = 0.01;
+  p.foliage_remission_speckle = 0.02;
+  p.grass_remission_speckle = 0.03;
+  p.facade_remission_speckle = 0.04;
+  p.fence_remission_speckle = 0.05;
+  p.bark_remission_speckle = 0.06;
+  p.pole_remission_speckle = 0.07;
+  std::map<std::uint16_t, std::set<float>> speckles;  // raw class -> the speckles of its stuff tags
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Scene scene = generateScene(p, seed);
+    for (const SurfaceTag& t : scene.static_mesh.tags())
+      if (t.instance == 0) speckles[t.semantic].insert(t.speckle);
+  }
+  const std::map<std::uint16_t, float> expected = {{40, 0.01f}, {48, 0.01f}, {70, 0.02f}, {72, 0.03f},
+                                                   {50, 0.04f}, {51, 0.05f}, {71, 0.06f}, {80, 0.07f}};
+  for (const auto& [raw, speckle] : expected) {
+    ASSERT_TRUE(speckles.count(raw)) << "no stuff of class " << raw << " in four scenes";
+    EXPECT_EQ(speckles.at(raw), std::set<float>{speckle}) << "class " << raw;
+  }
+}
+
 TEST(StuffRemissionTexture, OutOfRangeIsRefused) {
   for (const char* knob : {"stuff_remission_texture", "stuff_remission_texture_scale", "stuff_remission_speckle",
-                           "foliage_remission_speckle"}) {
+                           "foliage_remission_speckle", "grass_remission_speckle", "facade_remission_speckle",
+                           "fence_remission_speckle", "bark_remission_speckle", "pole_remission_speckle"}) {
     SceneParams p;
     if (std::string(knob) == "stuff_remission_texture") p.stuff_remission_texture = -0.1;
     if (std::string(knob) == "stuff_remission_texture_scale") p.stuff_remission_texture_scale = 0.0;
     if (std::string(knob) == "stuff_remission_speckle") p.stuff_remission_speckle = 1.5;
     if (std::string(knob) == "foliage_remission_speckle") p.foliage_remission_speckle = -1.0;
+    if (std::string(knob) == "grass_remission_speckle") p.grass_remission_speckle = 1.01;
+    if (std::string(knob) == "facade_remission_speckle") p.facade_remission_speckle = -0.5;
+    if (std::string(knob) == "fence_remission_speckle") p.fence_remission_speckle = 2.0;
+    if (std::string(knob) == "bark_remission_speckle") p.bark_remission_speckle = -0.01;
+    if (std::string(knob) == "pole_remission_speckle") p.pole_remission_speckle = 1.2;
     EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find(knob), std::string::npos) << knob;
   }
 }

@@ -52,11 +52,22 @@ struct SceneParams {
   /// neighbouring returns are alike as on real surfaces. 0 = none.
   double stuff_remission_texture = 0.14;
   double stuff_remission_texture_scale = 2.0;  ///< Metres between the field's lattice nodes.
-  /// Per-return relative remission noise (SurfaceTag::speckle) of stuff surfaces, and of
-  /// vegetation and grass, whose returns come from leaves and blades at many angles (things
-  /// keep 0.15). With both 0.15 and no texture the scans are those before the texture.
+  /// Per-return relative remission noise (SurfaceTag::speckle) of stuff surfaces by kind
+  /// (things keep 0.15): ground and the stuff not named below; vegetation and grass, whose
+  /// returns come from leaves and blades at many angles; facades (joints, windows, signs);
+  /// fences (slats, mesh, posts); bark; poles. With all 0.15 and no texture the scans are those
+  /// before the texture.
   double stuff_remission_speckle = 0.07;
-  double foliage_remission_speckle = 0.22;
+  double foliage_remission_speckle = 0.30;
+  double grass_remission_speckle = 0.30;
+  double facade_remission_speckle = 0.13;
+  double fence_remission_speckle = 0.42;
+  double bark_remission_speckle = 0.21;
+  double pole_remission_speckle = 0.10;
+  /// The speckle of a stuff surface of class `semantic` that is not foliage or grass:
+  /// facade, fence, bark or pole for building, fence, trunk and pole, else
+  /// stuff_remission_speckle.
+  double stuffSpeckle(std::uint16_t semantic) const;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
 };
