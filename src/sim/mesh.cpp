@@ -18,6 +18,10 @@ std::uint32_t TriangleMesh::addTag(const SurfaceTag& tag) {
   return static_cast<std::uint32_t>(tags_.size() - 1);
 }
 
+void TriangleMesh::editTags(const std::function<void(SurfaceTag&)>& edit) {
+  for (SurfaceTag& t : tags_) edit(t);
+}
+
 std::uint32_t TriangleMesh::addVertex(const Eigen::Vector3f& v) {
   vertices_.insert(vertices_.end(), {v.x(), v.y(), v.z()});
   return static_cast<std::uint32_t>(vertices_.size() / 3 - 1);

@@ -96,7 +96,23 @@ void SceneParams::validate() const {
   check(fence_remission_speckle >= 0.0 && fence_remission_speckle <= 1.0, "fence_remission_speckle must be in [0, 1]");
   check(bark_remission_speckle >= 0.0 && bark_remission_speckle <= 1.0, "bark_remission_speckle must be in [0, 1]");
   check(pole_remission_speckle >= 0.0 && pole_remission_speckle <= 1.0, "pole_remission_speckle must be in [0, 1]");
+  check(vehicle_remission_speckle >= 0.0 && vehicle_remission_speckle <= 1.0, "vehicle_remission_speckle must be in [0, 1]");
+  check(cycle_remission_speckle >= 0.0 && cycle_remission_speckle <= 1.0, "cycle_remission_speckle must be in [0, 1]");
+  check(person_remission_speckle >= 0.0 && person_remission_speckle <= 1.0, "person_remission_speckle must be in [0, 1]");
   check(extent >= 20.0 && extent <= 1000.0, "extent must be in [20, 1000] metres");
+}
+
+double SceneParams::thingSpeckle(std::uint16_t semantic) const {
+  using namespace detail;
+  switch (semantic) {
+    case kPerson: case kBicyclist: case kMotorcyclist: case kMovingPerson: case kMovingBicyclist:
+    case kMovingMotorcyclist:
+      return person_remission_speckle;
+    case kBicycle: case kMotorcycle:
+      return cycle_remission_speckle;
+    default:
+      return vehicle_remission_speckle;
+  }
 }
 
 double SceneParams::stuffSpeckle(std::uint16_t semantic) const {
@@ -126,6 +142,11 @@ Scene generateScene(const SceneParams& params, std::uint64_t seed, double ego_sp
   params.validate();
   Scene scene;
   SceneBuilder(params, seed, ego_speed, ego_travel, scene).build();
+  const auto speckle_things = [&params](SurfaceTag& t) {
+    if (t.instance != 0) t.speckle = static_cast<float>(params.thingSpeckle(t.semantic));
+  };
+  scene.static_mesh.editTags(speckle_things);
+  for (MovingThing& thing : scene.moving) thing.mesh.editTags(speckle_things);
   scene.stuff_texture = static_cast<float>(params.stuff_remission_texture);
   scene.stuff_texture_scale = static_cast<float>(params.stuff_remission_texture_scale);
   scene.texture_seed = mix64(seed ^ 0x7E47A5EDull);

@@ -60,7 +60,7 @@ TEST(StuffRemissionTexture, NeighbouringStuffReturnsAreAlikeAndNothingElseMoves)
   }
 }
 
-TEST(StuffRemissionSpeckle, EachKindOfStuffSurfaceGetsItsOwn) {
+TEST(RemissionSpeckle, EachKindOfSurfaceGetsItsOwn) {
   SceneParams p;
   p.stuff_remission_speckle = 0.01;
   p.foliage_remission_speckle = 0.02;
@@ -69,24 +69,38 @@ TEST(StuffRemissionSpeckle, EachKindOfStuffSurfaceGetsItsOwn) {
   p.fence_remission_speckle = 0.05;
   p.bark_remission_speckle = 0.06;
   p.pole_remission_speckle = 0.07;
-  std::map<std::uint16_t, std::set<float>> speckles;  // raw class -> the speckles of its stuff tags
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+  p.vehicle_remission_speckle = 0.08;
+  p.cycle_remission_speckle = 0.09;
+  p.person_remission_speckle = 0.1;
+  std::map<std::uint16_t, std::set<float>> stuff, things;  // raw class -> the speckles of its tags
+  const auto collect = [&](const TriangleMesh& mesh) {
+    for (const SurfaceTag& t : mesh.tags()) (t.instance == 0 ? stuff : things)[t.semantic].insert(t.speckle);
+  };
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const Scene scene = generateScene(p, seed);
-    for (const SurfaceTag& t : scene.static_mesh.tags())
-      if (t.instance == 0) speckles[t.semantic].insert(t.speckle);
+    collect(scene.static_mesh);
+    for (const MovingThing& m : scene.moving) collect(m.mesh);
   }
-  const std::map<std::uint16_t, float> expected = {{40, 0.01f}, {48, 0.01f}, {70, 0.02f}, {72, 0.03f},
-                                                   {50, 0.04f}, {51, 0.05f}, {71, 0.06f}, {80, 0.07f}};
-  for (const auto& [raw, speckle] : expected) {
-    ASSERT_TRUE(speckles.count(raw)) << "no stuff of class " << raw << " in four scenes";
-    EXPECT_EQ(speckles.at(raw), std::set<float>{speckle}) << "class " << raw;
+  const std::map<std::uint16_t, float> expected_stuff = {{40, 0.01f}, {48, 0.01f}, {70, 0.02f}, {72, 0.03f},
+                                                         {50, 0.04f}, {51, 0.05f}, {71, 0.06f}, {80, 0.07f}};
+  for (const auto& [raw, speckle] : expected_stuff) {
+    ASSERT_TRUE(stuff.count(raw)) << "no stuff of class " << raw << " in six scenes";
+    EXPECT_EQ(stuff.at(raw), std::set<float>{speckle}) << "class " << raw;
+  }
+  // Parked and moving cars, persons standing and walking, riders and their cycles.
+  const std::map<std::uint16_t, float> expected_things = {{10, 0.08f}, {252, 0.08f}, {18, 0.08f}, {11, 0.09f},
+                                                          {30, 0.1f},  {254, 0.1f},  {31, 0.1f}};
+  for (const auto& [raw, speckle] : expected_things) {
+    ASSERT_TRUE(things.count(raw)) << "no thing of class " << raw << " in six scenes";
+    EXPECT_EQ(things.at(raw), std::set<float>{speckle}) << "class " << raw;
   }
 }
 
 TEST(StuffRemissionTexture, OutOfRangeIsRefused) {
   for (const char* knob : {"stuff_remission_texture", "stuff_remission_texture_scale", "stuff_remission_speckle",
                            "foliage_remission_speckle", "grass_remission_speckle", "facade_remission_speckle",
-                           "fence_remission_speckle", "bark_remission_speckle", "pole_remission_speckle"}) {
+                           "fence_remission_speckle", "bark_remission_speckle", "pole_remission_speckle",
+                           "vehicle_remission_speckle", "cycle_remission_speckle", "person_remission_speckle"}) {
     SceneParams p;
     if (std::string(knob) == "stuff_remission_texture") p.stuff_remission_texture = -0.1;
     if (std::string(knob) == "stuff_remission_texture_scale") p.stuff_remission_texture_scale = 0.0;
@@ -97,6 +111,9 @@ TEST(StuffRemissionTexture, OutOfRangeIsRefused) {
     if (std::string(knob) == "fence_remission_speckle") p.fence_remission_speckle = 2.0;
     if (std::string(knob) == "bark_remission_speckle") p.bark_remission_speckle = -0.01;
     if (std::string(knob) == "pole_remission_speckle") p.pole_remission_speckle = 1.2;
+    if (std::string(knob) == "vehicle_remission_speckle") p.vehicle_remission_speckle = -0.2;
+    if (std::string(knob) == "cycle_remission_speckle") p.cycle_remission_speckle = 3.0;
+    if (std::string(knob) == "person_remission_speckle") p.person_remission_speckle = -1.0;
     EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find(knob), std::string::npos) << knob;
   }
 }

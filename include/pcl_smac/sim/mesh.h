@@ -74,6 +74,8 @@ class TriangleMesh {
   /// Tag index of each triangle.
   const std::vector<std::uint32_t>& triangleTags() const { return triangle_tags_; }
   const std::vector<SurfaceTag>& tags() const { return tags_; }
+  /// Applies `edit` to every registered tag (the triangles keep their tag indices).
+  void editTags(const std::function<void(SurfaceTag&)>& edit);
   const SurfaceTag& tagOfTriangle(std::uint32_t triangle) const { return tags_[triangle_tags_[triangle]]; }
   void clear();
   /// Reserves room for this many vertices and triangles (avoids regrowth).

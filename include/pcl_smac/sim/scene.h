@@ -64,6 +64,14 @@ struct SceneParams {
   double fence_remission_speckle = 0.42;
   double bark_remission_speckle = 0.21;
   double pole_remission_speckle = 0.10;
+  /// Per-return relative remission noise of the things by kind: cars, trucks and other
+  /// vehicles; bicycles and motorcycles; persons and riders (clothes, limbs, hair). With all
+  /// 0.15 the things are those before.
+  double vehicle_remission_speckle = 0.12;
+  double cycle_remission_speckle = 0.22;
+  double person_remission_speckle = 0.31;
+  /// The speckle of a thing of raw class `semantic` (moving ids included).
+  double thingSpeckle(std::uint16_t semantic) const;
   /// The speckle of a stuff surface of class `semantic` that is not foliage or grass:
   /// facade, fence, bark or pole for building, fence, trunk and pole, else
   /// stuff_remission_speckle.
