@@ -89,12 +89,12 @@ segment kitti_00_000000 "Real KITTI frame (SemanticKITTI sequence 00, frame 0) a
 # What a user with a few labelled scans of their own gets: the shipped model fine-tuned with the
 # few-shot recipe on the other drive only (segnet4d), so this frame's drive is still unseen
 # (docs/model_card.md).
-cross="data/runs/ft9_d/final_ema.smac"
+cross="data/runs/ft12_d/final_ema.smac"
 if [ -f "$cross" ]; then
   saved=("${model_args[@]}")
   model_args=(--model "$cross")
   segment kitti_00_000000_cross_drive \
-    "The same frame, with the shipped model fine-tuned on the other drive only (segnet4d, run ft9_d): a drive the model never saw" \
+    "The same frame, with the shipped model fine-tuned on the other drive only (segnet4d, run ft12_d): a drive the model never saw" \
     "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
   model_args=("${saved[@]}")
 fi

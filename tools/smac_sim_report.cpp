@@ -160,7 +160,25 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
   o << "\nRemission over all points (" << real.options().all_remission_bin << " bins): TV distance "
     << optionalFmt("%.3f", sim::totalVariation(real.remission(), simu.remission())) << " (real " << real.remission().total()
     << " points, simulated " << simu.remission().total() << ").\n\n";
-  o << "Ray drop by range (range image; a run of at most " << real.options().drop_max_gap
+  o << "Remission by range (all points; the distance from the sensor): median, 90th percentile and zero share (the first bin), real / "
+       "simulated, and the TV distance of the histograms:\n\n| range (m) | points real | points simulated | median | q90 | "
+       "zero share | TV distance |\n|---|---|---|---|---|---|---|\n";
+  const auto& rr = real.remissionByRange();
+  const auto& rs = simu.remissionByRange();
+  const double rw = real.options().remission_range_bin_width;
+  const auto zero = [](const sim::Histogram& h) {
+    return h.total() ? fmt("%.3f", static_cast<double>(h.counts()[0]) / h.total()) : std::string("-");
+  };
+  for (std::size_t b = 0; b < rr.size(); ++b) {
+    const std::string name =
+        b + 1 == rr.size() ? fmt(">= %.0f", b * rw) : fmt("%.0f", b * rw) + "-" + fmt("%.0f", (b + 1) * rw);
+    o << "| " << name << " | " << rr[b].total() << " | " << rs[b].total() << " | "
+      << optionalFmt("%.3f", sim::histogramQuantile(rr[b], 0.5)) << " / " << optionalFmt("%.3f", sim::histogramQuantile(rs[b], 0.5))
+      << " | " << optionalFmt("%.3f", sim::histogramQuantile(rr[b], 0.9)) << " / "
+      << optionalFmt("%.3f", sim::histogramQuantile(rs[b], 0.9)) << " | " << zero(rr[b]) << " / " << zero(rs[b]) << " | "
+      << optionalFmt("%.3f", sim::totalVariation(rr[b], rs[b])) << " |\n";
+  }
+  o << "\nRay drop by range (range image; a run of at most " << real.options().drop_max_gap
     << " empty pixels in a row between two valid pixels whose ranges agree within "
     << fmt("%.0f", 100.0 * real.options().drop_range_tolerance)
     << " % is that many dropped rays at their mean range):\n\n| range (m) | real drop | simulated drop | real returned | simulated returned |\n|---|---|---|---|---|\n";

@@ -124,7 +124,8 @@ RangeImageStatistics::RangeImageStatistics(const SensorParams& projection, Range
   projection.validate();
   if (options_.lasers <= 0) options_.lasers = projection.height;
   if (!(options_.class_remission_bin > 0.0) || !(options_.drop_bin_width > 0.0) || options_.drop_bins < 1 ||
-      options_.drop_max_gap < 1 || !(options_.drop_range_tolerance >= 0.0))
+      options_.drop_max_gap < 1 || !(options_.drop_range_tolerance >= 0.0) ||
+      !(options_.remission_range_bin_width > 0.0) || options_.remission_range_bins < 1)
     throw Error("range image statistics: bad options (bins and gaps must be positive)");
   row_occupied_.assign(static_cast<std::size_t>(projection.height), 0);
   const auto lasers = static_cast<std::size_t>(options_.lasers);
@@ -133,6 +134,7 @@ RangeImageStatistics::RangeImageStatistics(const SensorParams& projection, Range
   laser_points_.assign(lasers, 0);
   laser_count_.assign(lasers, 0);
   ray_drop_.assign(static_cast<std::size_t>(options_.drop_bins), RayDropBin{});
+  range_remission_.assign(static_cast<std::size_t>(options_.remission_range_bins), all_remission_);
 }
 
 void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32_t>& labels, const ClassConfig& config) {
@@ -166,6 +168,12 @@ void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32
     const double v = static_cast<double>(cloud[i].intensity) * scale;
     if (!std::isfinite(v)) continue;
     all_remission_.add(v);
+    const double range = cloud[i].getVector3fMap().cast<double>().norm();
+    if (std::isfinite(range)) {
+      const auto bin = static_cast<std::size_t>(std::min<double>(range / options_.remission_range_bin_width,
+                                                                 options_.remission_range_bins - 1));
+      range_remission_[bin].add(v);
+    }
     if (labels.empty()) continue;
     const int train = config.toTrain(semanticOf(labels[i]));
     if (train < 0) continue;

@@ -202,6 +202,30 @@ TEST(RangeImageStatistics, RemissionPerClassAndZeroShare) {
   EXPECT_THROW(stats.add(scan.cloud, short_labels, config), Error);
 }
 
+TEST(RangeImageStatistics, RemissionByRangeBinsEachPointAtItsDistance) {
+  const SensorParams s = smallSensor();
+  const ClassConfig config = ClassConfig::loadDefault();
+  RangeImageStatisticsOptions opt;
+  opt.remission_range_bin_width = 10.0;
+  opt.remission_range_bins = 3;  // 0-10, 10-20, >= 20
+  Cloud c;
+  for (int i = 0; i < 4; ++i) c.push_back(polarPoint(5.0, columnCentre(s, i), rowCentre(s, 2), 0.4f));
+  for (int i = 4; i < 6; ++i) c.push_back(polarPoint(15.0, columnCentre(s, i), rowCentre(s, 2), 0.0f));
+  for (int i = 6; i < 9; ++i) c.push_back(polarPoint(80.0, columnCentre(s, i), rowCentre(s, 2), 0.1f));
+  RangeImageStatistics stats(s, opt);
+  stats.add(c, {}, config);
+  const auto& bins = stats.remissionByRange();
+  ASSERT_EQ(bins.size(), 3u);
+  EXPECT_EQ(bins[0].total(), 4u);
+  EXPECT_EQ(bins[0].counts()[40], 4u);
+  EXPECT_EQ(bins[1].total(), 2u);
+  EXPECT_EQ(bins[1].counts()[0], 2u);
+  EXPECT_EQ(bins[2].total(), 3u);  // the last bin is open-ended
+  EXPECT_EQ(bins[2].counts()[10], 3u);
+  opt.remission_range_bins = 0;
+  EXPECT_THROW(RangeImageStatistics(s, opt), Error);
+}
+
 TEST(RealismChecks, PassOnIdenticalScansAndFailWhereTheyDiffer) {
   const SensorParams s = smallSensor();
   const ClassConfig config = ClassConfig::loadDefault();

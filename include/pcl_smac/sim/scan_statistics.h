@@ -135,6 +135,10 @@ struct RangeImageStatisticsOptions {
   double drop_range_tolerance = 0.05;  ///< relative range difference allowed between the run's two neighbours
   double drop_bin_width = 10.0;       ///< metres per ray-drop bin
   int drop_bins = 8;                  ///< ray-drop bins, the last one open-ended
+  /// Range bins of the remission-by-range histograms (metres per bin; the last bin is
+  /// open-ended), the same 0.01 remission bins as over all points.
+  double remission_range_bin_width = 10.0;
+  int remission_range_bins = 6;
 };
 
 /// Statistics of the range image the network sees and of the raw returns, accumulated
@@ -149,6 +153,8 @@ struct RangeImageStatisticsOptions {
 ///    drop_range_tolerance is that many dropped rays at the neighbours' mean range; every
 ///    valid pixel is a returned ray at its own range. Longer runs (sky, out of range, laser
 ///    gaps between rows) and runs at depth edges are not counted;
+///  - remission by range: a histogram over all points of each range bin (the sensor's
+///    distance to the point), so a fall-off of remission with range shows;
 ///  - remission texture per train class of labelled scans: the correlation of the remission
 ///    of horizontally adjacent pixels of the same class whose ranges agree within
 ///    drop_range_tolerance (near 1 for a smooth surface, near 0 for speckle).
@@ -180,6 +186,8 @@ class RangeImageStatistics {
   std::vector<LaserElevation> laserElevations() const;
 
   const Histogram& remission() const { return all_remission_; }
+  /// Remission over all points of each range bin (options().remission_range_bin_width).
+  const std::vector<Histogram>& remissionByRange() const { return range_remission_; }
   /// Remission per train id (labelled scans; raw ids outside the class table are left out).
   const std::map<int, Histogram>& classRemission() const { return class_remission_; }
   /// Share of zero returns per train id.
@@ -202,6 +210,7 @@ class RangeImageStatistics {
   std::vector<double> median_sum_, std_sum_;
   std::vector<std::size_t> laser_points_, laser_count_;
   Histogram all_remission_;
+  std::vector<Histogram> range_remission_;
   std::map<int, Histogram> class_remission_;
   std::map<int, std::size_t> class_zero_;
   std::vector<RayDropBin> ray_drop_;
