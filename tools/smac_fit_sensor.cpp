@@ -3,10 +3,12 @@
 // "Fitted sensor"). Per laser: the elevation cone, the origin height and tilt terms, the
 // firings per revolution (core/range/laser_fit.h), and the share of returns lost, calibrated
 // against simulated scans of the fitted geometry. With labelled frames, also the per-class
-// remission transfer that maps the simulator's remission distribution onto the real one.
+// remission transfer that maps the simulator's remission distribution onto the real one, and
+// with --remission-by-range the remission's fall-off with range.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -39,17 +41,88 @@ constexpr int kSectors = 32;  // azimuth sectors of the per-laser drop (11.25 de
 // simulator's mix of them differs from the real one.
 using ClassValues = std::map<int, std::vector<double>>;
 
+// The transfer is fitted on the returns inside this range, where the real remission does not
+// yet depend on range; the remission by range is fitted after it, on all returns.
+constexpr double kTransferRange = 25.0;
+constexpr double kRangeBin = 5.0;  // metres per remission-by-range bin
+constexpr int kRangeBins = 16;     // to 80 m; farther returns are few
+
+// Returns beyond `max_range` are left out.
 void addRemission(const Cloud& cloud, const std::vector<std::uint32_t>& labels, const ClassConfig& classes,
-                  double scale, std::uint64_t dither_seed, ClassValues& out) {
+                  double scale, std::uint64_t dither_seed, double max_range, ClassValues& out) {
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::uint32_t raw = labels[i] & 0xFFFFu;
     if (classes.toTrain(raw) <= 0) continue;
+    if (cloud[i].getVector3fMap().norm() > max_range) continue;
     double r = cloud[i].intensity * scale;
     // The simulator rounds to KITTI's 0.01 steps; undo the rounding in distribution, so
     // that the transfer sees a continuous variable.
     if (dither_seed) r += 0.01 * (static_cast<double>(sim::mix64(dither_seed + i) & 0xFFFFu) / 65536.0 - 0.5);
     out[static_cast<int>(raw)].push_back(r);
   }
+}
+
+// Remission by range bin and raw class (labelled returns): the zero returns and the others'
+// values. By class, so that a bin's fit does not mistake the two sides' different class mix
+// at that range for a change of remission with range.
+struct RangeRemission {
+  struct Bin {
+    std::size_t zeros = 0;
+    std::vector<double> values;
+  };
+  std::map<int, std::vector<Bin>> classes;  // raw id -> bins
+  void add(const Cloud& cloud, const std::vector<std::uint32_t>& labels, const ClassConfig& config, double scale) {
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const std::uint32_t raw = labels[i] & 0xFFFFu;
+      if (config.toTrain(raw) <= 0) continue;
+      const double r = cloud[i].getVector3fMap().norm(), v = cloud[i].intensity * scale;
+      if (!std::isfinite(r) || !std::isfinite(v) || r >= kRangeBin * kRangeBins) continue;
+      auto& bins = classes[static_cast<int>(raw)];
+      if (bins.empty()) bins.resize(kRangeBins);
+      Bin& b = bins[static_cast<std::size_t>(r / kRangeBin)];
+      if (v < 0.005) ++b.zeros;
+      else b.values.push_back(v);
+    }
+  }
+};
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// One row per bin at its centre. Inside kTransferRange the transfer already matches each
+// class, so the rows there are gain 1 and zero 0. Beyond it, per class with enough returns on
+// both sides: the gain that brings the simulated non-zero median to the real one, and the
+// share of the simulated non-zero returns that must become 0 for the real zero share; the
+// bin's row is their mean weighted by the class's real returns in the bin.
+std::vector<RemissionRangeRow> fitRemissionByRange(const RangeRemission& real, const RangeRemission& simulated) {
+  constexpr std::size_t kMinClassBinPoints = 200;
+  std::vector<RemissionRangeRow> rows;
+  for (int b = 0; b < kRangeBins; ++b) {
+    const double centre = (b + 0.5) * kRangeBin;
+    if (centre < kTransferRange) {
+      rows.push_back({centre, 1.0, 0.0});
+      continue;
+    }
+    double weight = 0.0, gain = 0.0, zero = 0.0;
+    for (const auto& [raw, real_bins] : real.classes) {
+      const auto it = simulated.classes.find(raw);
+      if (it == simulated.classes.end()) continue;
+      const RangeRemission::Bin &rb = real_bins[b], &sb = it->second[b];
+      const std::size_t nr = rb.zeros + rb.values.size(), ns = sb.zeros + sb.values.size();
+      if (nr < kMinClassBinPoints || ns < kMinClassBinPoints || rb.values.empty() || sb.values.empty()) continue;
+      const double zr = static_cast<double>(rb.zeros) / nr, zs = static_cast<double>(sb.zeros) / ns;
+      const double w = static_cast<double>(nr);
+      gain += w * median(rb.values) / median(sb.values);
+      zero += w * (zs < 1.0 ? std::clamp((zr - zs) / (1.0 - zs), 0.0, 1.0) : 0.0);
+      weight += w;
+    }
+    if (weight < kMinClassBinPoints) continue;
+    rows.push_back({centre, std::round(std::clamp(gain / weight, 0.0, 10.0) * 1000.0) / 1000.0,
+                    std::round(zero / weight * 1000.0) / 1000.0});
+  }
+  return rows;
 }
 
 }  // namespace
@@ -59,6 +132,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> scan_roots, labelled_roots;
     std::string out, base_name, name;
     int sim_scans = 20, max_scans = 0;
+    bool by_range = false;
     po::options_description opts("Usage: smac_fit_sensor --scans ROOT [--scans ROOT ...] [--labelled ROOT ...] --out FILE.yaml");
     opts.add_options()("help,h", "show this help")
         ("scans", po::value(&scan_roots)->multitoken(),
@@ -69,17 +143,23 @@ int main(int argc, char** argv) {
         ("name", po::value(&name)->default_value("hdl64"), "name written into the sensor file")
         ("sim-scans", po::value(&sim_scans)->default_value(20), "simulated scans for the drop and remission calibration")
         ("max-scans", po::value(&max_scans)->default_value(0), "use at most this many real scans (0: all)")
+        ("remission-by-range", po::bool_switch(&by_range),
+         "also fit the remission's fall-off with range (needs --labelled): the transfer from the returns within 25 m, "
+         "then a gain and a zero probability per 5 m beyond")
         ("out", po::value(&out), "sensor YAML to write");
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;
     if (out.empty()) throw tools::UsageError{"need --out FILE.yaml"};
     if (scan_roots.empty() && labelled_roots.empty()) throw tools::UsageError{"need --scans ROOT or --labelled ROOT"};
     if (sim_scans < 1) throw tools::UsageError{"--sim-scans must be at least 1"};
+    if (by_range && labelled_roots.empty()) throw tools::UsageError{"--remission-by-range needs --labelled ROOT"};
+    const double transfer_range = by_range ? kTransferRange : std::numeric_limits<double>::infinity();
     const ClassConfig classes = ClassConfig::loadDefault();
     SensorParams sensor = SensorParams::fromNameOrFile(base_name);
     sensor.name = name;
     sensor.lasers.clear();
     sensor.remission_transfer.clear();
+    sensor.remission_by_range.clear();
     // The fitted per-laser and per-sector drop carry every loss the real scans show; a uniform
     // random dropout on top would lose returns the real sensor keeps (docs/simulator.md).
     sensor.dropout_rate = 0.0;
@@ -88,6 +168,7 @@ int main(int argc, char** argv) {
     std::vector<Cloud> clouds;
     std::vector<std::string> ids;
     ClassValues real_remission;
+    RangeRemission real_by_range;
     std::vector<std::pair<std::string, bool>> roots;
     for (const auto& r : scan_roots) roots.push_back({r, false});
     for (const auto& r : labelled_roots) roots.push_back({r, true});
@@ -101,7 +182,8 @@ int main(int argc, char** argv) {
         if (labelled) {
           if (f.labels.empty()) throw fileError(f.scan, "has no label file, but its root was given as --labelled");
           const auto labels = readLabels(f.labels, static_cast<long long>(cloud.size()));
-          addRemission(cloud, labels, classes, sensor.intensity_scale, 0, real_remission);
+          addRemission(cloud, labels, classes, sensor.intensity_scale, 0, transfer_range, real_remission);
+          real_by_range.add(cloud, labels, classes, sensor.intensity_scale);
         }
         clouds.push_back(std::move(cloud));
         ids.push_back(root + ": " + f.id);
@@ -160,7 +242,7 @@ int main(int argc, char** argv) {
       for (int k = 0; k < sim_scans; ++k) {
         const sim::SimulatedScan s = simulator.scan(static_cast<std::uint64_t>(k) + 1);
         addRemission(s.cloud, s.labels, classes, sensor.intensity_scale, 0x5EEDull + static_cast<std::uint64_t>(k) * 1000003,
-                     sim_remission);
+                     transfer_range, sim_remission);
         bar.advance();
       }
       bar.finish();
@@ -174,6 +256,20 @@ int main(int argc, char** argv) {
       sensor.remission_transfer[raw] = {quantiles(sim_values->second, kQuantiles), quantiles(real_values, kQuantiles)};
       transferred.push_back(classes.rawName(static_cast<std::uint32_t>(raw)));
     }
+    // Last, scans with the transfer: the remission by range that the labelled real frames add to it.
+    if (by_range) {
+      sp.sensor = sensor;
+      const sim::Simulator simulator(sp);
+      RangeRemission sim_by_range;
+      tools::ProgressBar bar("simulated scans (remission by range)", static_cast<std::size_t>(sim_scans), "scan");
+      for (int k = 0; k < sim_scans; ++k) {
+        const sim::SimulatedScan scan = simulator.scan(static_cast<std::uint64_t>(k) + 1);
+        sim_by_range.add(scan.cloud, scan.labels, classes, sensor.intensity_scale);
+        bar.advance();
+      }
+      bar.finish();
+      sensor.remission_by_range = fitRemissionByRange(real_by_range, sim_by_range);
+    }
 
     std::ostringstream cmd;
     for (int i = 0; i < argc; ++i) cmd << (i ? " " : "") << argv[i];
@@ -184,7 +280,10 @@ int main(int argc, char** argv) {
                          " real scans (" + std::to_string(fit.skipped.size()) + " skipped) and " +
                          std::to_string(sim_used) + " simulated scans.",
                      "Command: " + cmd.str(),
-                     "Remission transfer for: " + (classes_line.empty() ? std::string("none") : classes_line)});
+                     "Remission transfer for: " + (classes_line.empty() ? std::string("none") : classes_line) +
+                         (by_range ? " (fitted on the returns within " + std::to_string(static_cast<int>(kTransferRange)) +
+                                         " m); remission by range from the labelled returns beyond it"
+                                   : std::string())});
     std::printf("| laser | elevation deg | origin z m | sin deg | cos deg | firings | drop | spread deg | residual deg | returns real | returns sim |\n"
                 "|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t l = 0; l < sensor.lasers.size(); ++l) {
@@ -193,8 +292,12 @@ int main(int argc, char** argv) {
                   g.origin_z, g.sin_deg, g.cos_deg, g.firings, g.drop_rate, fit.spread_deg[l], fit.residual_deg[l],
                   fit.points_per_scan[l], sim_points[l] / sim_used);
     }
-    std::printf("wrote %s (%d real scans, remission transfer for %zu classes)\n", out.c_str(), fit.scans_used,
-                transferred.size());
+    if (by_range) {
+      std::printf("\n| range m | gain | zero probability |\n|---|---|---|\n");
+      for (const RemissionRangeRow& r : sensor.remission_by_range) std::printf("| %.1f | %.3f | %.3f |\n", r.range, r.gain, r.zero);
+    }
+    std::printf("wrote %s (%d real scans, remission transfer for %zu classes, remission by range in %zu rows)\n", out.c_str(),
+                fit.scans_used, transferred.size(), sensor.remission_by_range.size());
     return 0;
   });
 }

@@ -62,7 +62,7 @@ void printConfusion(const ClassConfig& classes, const PanopticEvaluator& evaluat
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_score_model", [&]() {
-    std::string model, params_file;
+    std::string model, params_file, sim_sensor;
     std::vector<std::string> kitti;
     int sim_scans = 0, threads = 2;
     unsigned long long seed0 = 2000000000ULL;
@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
         ("model", po::value(&model), "model file")
         ("sim", po::value(&sim_scans)->default_value(0), "number of held-out simulated scans")
         ("sim-seed", po::value(&seed0)->default_value(2000000000ULL), "first simulator seed (training uses 1..1e9, its validation 1e9..)")
+        ("sim-sensor", po::value(&sim_sensor),
+         "simulate with this sensor (preset or YAML) instead of the one stored in the model: to score models trained on "
+         "different simulators on the same scans")
         ("kitti", po::value(&kitti)->multitoken(),
          "roots of real labelled scans (SemanticKITTI or flat velodyne/labels layout), one row each and pooled")
         ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "one BFS radius for every class (default: the pipeline's per-class radii, the model's for the rest)")
@@ -111,8 +114,8 @@ int main(int argc, char** argv) {
     if (sim_scans > 0) {
 #ifdef PCL_SMAC_HAVE_SIM
       sim::SimulatorParams sp;
-      sp.sensor = info.sensor;
-      sp.deskew = !info.sensor.lasers.empty();  // a fitted sensor: simulated like SemanticKITTI's scans
+      sp.sensor = sim_sensor.empty() ? info.sensor : SensorParams::fromNameOrFile(sim_sensor);
+      sp.deskew = !sp.sensor.lasers.empty();  // a fitted sensor: simulated like SemanticKITTI's scans
       const sim::Simulator simulator(sp);
       PanopticEvaluator evaluator(classes);
       double net_ms = 0, post_ms = 0;

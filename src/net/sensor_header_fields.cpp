@@ -80,6 +80,11 @@ void writeSensorFields(std::ostream& out, const SensorParams& s) {
   writeList(out, "sensor_lasers", lasers);
   out << "sensor_laser_sectors " << sectors << "\n";
   writeList(out, "sensor_laser_sector_drop", sector_drop);
+  if (!s.remission_by_range.empty()) {
+    std::vector<double> rows;
+    for (const RemissionRangeRow& r : s.remission_by_range) rows.insert(rows.end(), {r.range, r.gain, r.zero});
+    writeList(out, "sensor_remission_by_range", rows);
+  }
   for (const auto& [id, t] : s.remission_transfer) {
     std::vector<double> both = t.from;
     both.insert(both.end(), t.to.begin(), t.to.end());
@@ -135,6 +140,13 @@ SensorParams readSensorFields(const std::map<std::string, std::string>& f, const
       l.sector_drop.assign(drop.begin() + static_cast<std::ptrdiff_t>(i * sectors),
                            drop.begin() + static_cast<std::ptrdiff_t>((i + 1) * sectors));
       s.lasers.push_back(std::move(l));
+    }
+    if (f.count("sensor_remission_by_range")) {  // model files before it have none
+      const std::vector<double> rows =
+          parseList(field(f, "sensor_remission_by_range", source), "sensor_remission_by_range", source);
+      if (rows.size() % 3 != 0)
+        throw fileError(source, "model header: 'sensor_remission_by_range' needs 3 values per row (range, gain, zero)");
+      for (std::size_t i = 0; i < rows.size(); i += 3) s.remission_by_range.push_back({rows[i], rows[i + 1], rows[i + 2]});
     }
     const std::string prefix = kRemissionPrefix;
     for (auto it = f.lower_bound(prefix); it != f.end() && it->first.rfind(prefix, 0) == 0; ++it) {

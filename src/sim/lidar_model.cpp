@@ -273,6 +273,11 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
       }
       float remission = reflectivity * (1.0f + relative) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
       remission = transfers.apply(tag.semantic, remission);
+      if (!sensor.remission_by_range.empty()) {  // far returns darken and are stored as 0 (fitted)
+        const RemissionRangeRow at = sensor.remissionAtRange(range);
+        const float u_zero = static_cast<float>(mix64(rnd.h[0] ^ 0x2E40ull) & 0xFFFFu) * (1.0f / 65536.0f);
+        remission = u_zero < at.zero ? 0.0f : remission * static_cast<float>(at.gain);
+      }
       remission = std::round(std::clamp(remission, 0.0f, 1.0f) * 100.0f) / 100.0f;  // KITTI stores 0.01 steps
       Eigen::Vector3f q = fire.origin + fire.direction * range;
       if (deskew) q = reference_inverse * (poseAt(fire) * q);

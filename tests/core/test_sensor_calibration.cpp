@@ -19,6 +19,7 @@ SensorParams fittedLike() {
     s.lasers.push_back({2.5 - 0.4 * l, 0.2 - 0.001 * l, 0.01 * l, -0.02, 2000 + l, 0.01 * (l % 7), {0.0, 0.25 * (l % 3), 1.0}});
   s.remission_transfer[10] = {{0.0, 0.1, 0.3}, {0.0, 0.0, 0.5}};
   s.remission_transfer[40] = {{0.05, 0.2}, {0.1, 0.4}};
+  s.remission_by_range = {{2.5, 0.94, 0.041}, {32.5, 0.81, 0.152}, {77.5, 0.3, 0.9}};
   return s;
 }
 
@@ -44,9 +45,29 @@ TEST(SensorCalibration, WrittenFileLoadsBackToTheSameValues) {
   }
   ASSERT_EQ(r.remission_transfer.size(), 2u);
   EXPECT_EQ(r.remission_transfer.at(10).to, s.remission_transfer.at(10).to);
+  ASSERT_EQ(r.remission_by_range.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(r.remission_by_range[i].range, s.remission_by_range[i].range);
+    EXPECT_DOUBLE_EQ(r.remission_by_range[i].gain, s.remission_by_range[i].gain);
+    EXPECT_DOUBLE_EQ(r.remission_by_range[i].zero, s.remission_by_range[i].zero);
+  }
   ASSERT_EQ(r.beam_elevations_deg.size(), s.beam_elevations_deg.size());
   for (std::size_t i = 0; i < s.beam_elevations_deg.size(); ++i)
     EXPECT_NEAR(r.beam_elevations_deg[i], s.beam_elevations_deg[i], tol * 30);
+}
+
+TEST(SensorCalibration, RemissionByRangeInterpolatesAndHoldsBeyondItsRows) {
+  SensorParams s;
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(60.0).gain, 1.0);  // no table: no dependence on range
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(60.0).zero, 0.0);
+  s.remission_by_range = {{10.0, 1.0, 0.0}, {30.0, 0.6, 0.2}, {50.0, 0.4, 0.6}};
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(2.0).gain, 1.0);
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(20.0).gain, 0.8);
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(20.0).zero, 0.1);
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(30.0).gain, 0.6);
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(45.0).zero, 0.5);
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(90.0).gain, 0.4);
+  EXPECT_DOUBLE_EQ(s.remissionAtRange(90.0).zero, 0.6);
 }
 
 TEST(SensorCalibration, RemissionTransferInterpolatesAndClamps) {
@@ -115,6 +136,12 @@ TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
   refused("remission_transfer:\n  10: {from: [0.1, 0.2], to: [0.0]}\n", "same length");
   refused("remission_transfer:\n  10: {from: [0.1, 0.2]}\n", "needs 'from' and 'to'");
   refused("remission_transfer:\n  10: {from: [0.1, 0.2], to: [0.5, 1.5]}\n", "within [0, 1]");
+  refused("remission_by_range: 3\n", "'remission_by_range' must be a list");
+  refused("remission_by_range:\n  - [10, 1.0]\n", "needs 3 numbers");
+  refused("remission_by_range:\n  - [30, 1.0, 0]\n  - [20, 0.5, 0.1]\n", "ascend strictly");
+  refused("remission_by_range:\n  - [30, -0.5, 0]\n", "gain must be within");
+  refused("remission_by_range:\n  - [30, 0.5, 1.2]\n", "zero must be within");
+  refused("remission_by_range:\n  - [30, .nan, 0.1]\n", "gain must be within");
 }
 
 TEST(SensorCalibration, FitRecoversTheLasersOfASyntheticSweep) {

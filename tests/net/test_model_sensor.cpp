@@ -45,6 +45,7 @@ SensorParams fittedSensor() {
   }
   s.remission_transfer[10] = RemissionTransfer{{0.0, 0.1, 0.3}, {0.0, 0.05, 0.9}};
   s.remission_transfer[40] = RemissionTransfer{{0.0, 1.0}, {0.1, 0.7}};
+  s.remission_by_range = {{2.5, 0.9412345678901234, 0.04}, {32.5, 0.81, 0.152}, {77.5, 0.3, 0.9}};
   return s;
 }
 
@@ -78,6 +79,12 @@ void expectSameSensor(const SensorParams& a, const SensorParams& b) {
     ASSERT_EQ(b.remission_transfer.count(id), 1u) << "class " << id;
     EXPECT_EQ(t.from, b.remission_transfer.at(id).from) << "class " << id;
     EXPECT_EQ(t.to, b.remission_transfer.at(id).to) << "class " << id;
+  }
+  ASSERT_EQ(a.remission_by_range.size(), b.remission_by_range.size());
+  for (std::size_t i = 0; i < a.remission_by_range.size(); ++i) {
+    EXPECT_EQ(a.remission_by_range[i].range, b.remission_by_range[i].range) << "row " << i;
+    EXPECT_EQ(a.remission_by_range[i].gain, b.remission_by_range[i].gain) << "row " << i;
+    EXPECT_EQ(a.remission_by_range[i].zero, b.remission_by_range[i].zero) << "row " << i;
   }
 }
 
@@ -155,6 +162,12 @@ TEST(ModelSensor, MalformedSensorFieldsAreErrorsNamingTheFile) {
   expectErrorContaining(
       [&] { parseModel(withHeaderLine(bytes, "sensor_remission_transfer_10", "sensor_remission_transfer_10 0,0.5,1"), "m.smac"); },
       "m.smac", "sensor_remission_transfer_10");
+  expectErrorContaining(
+      [&] { parseModel(withHeaderLine(bytes, "sensor_remission_by_range", "sensor_remission_by_range 2.5,0.9"), "m.smac"); },
+      "m.smac", "3 values per row");
+  expectErrorContaining(
+      [&] { parseModel(withHeaderLine(bytes, "sensor_remission_by_range", "sensor_remission_by_range 2.5,0.9,1.5"), "m.smac"); },
+      "m.smac", "zero must be within");
   // Fewer lasers than image rows: the sensor's own check, reported against the file.
   expectErrorContaining([&] { parseModel(withHeaderLine(bytes, "sensor_height", "sensor_height 65"), "m.smac"); },
                         "m.smac", "model header");

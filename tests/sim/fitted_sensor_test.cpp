@@ -91,6 +91,37 @@ TEST(FittedSensor, RemissionTransferReshapesAClassOnly) {
   EXPECT_GT(zero_after, zero_before + cars / 10);
 }
 
+TEST(FittedSensor, RemissionByRangeDarkensAndZeroesReturnsByTheirRange) {
+  SensorParams sensor = fittedSensor();
+  const SimulatedScan plain = Simulator(paramsWith(sensor)).scan(7);
+  sensor.remission_by_range = {{0.0, 1.0, 0.0}};  // a table that changes nothing
+  const SimulatedScan same = Simulator(paramsWith(sensor)).scan(7);
+  ASSERT_EQ(plain.cloud.size(), same.cloud.size());
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i) ASSERT_EQ(plain.cloud[i].intensity, same.cloud[i].intensity) << i;
+  // Near returns keep their remission; beyond 30 m half of them are 0 and the rest halved.
+  sensor.remission_by_range = {{29.0, 1.0, 0.0}, {30.0, 0.5, 0.5}};
+  const SimulatedScan far = Simulator(paramsWith(sensor)).scan(7);
+  ASSERT_EQ(plain.cloud.size(), far.cloud.size());
+  std::size_t far_points = 0, far_zeros = 0, far_plain_zeros = 0;
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i) {
+    ASSERT_EQ(plain.labels[i], far.labels[i]);
+    ASSERT_EQ(plain.cloud[i].getVector3fMap(), far.cloud[i].getVector3fMap()) << i;
+    const double r = plain.cloud[i].getVector3fMap().norm();
+    const float a = plain.cloud[i].intensity, b = far.cloud[i].intensity;
+    if (r < 28.5) {
+      EXPECT_EQ(a, b) << "point " << i << " at " << r << " m";
+    } else if (r > 30.5) {
+      ++far_points;
+      far_plain_zeros += a == 0.0f;
+      far_zeros += b == 0.0f;
+      if (b != 0.0f) EXPECT_NEAR(b, 0.5f * a, 0.0051f) << "point " << i;  // KITTI's 0.01 steps
+    }
+  }
+  ASSERT_GT(far_points, 2000u);
+  const double added = static_cast<double>(far_zeros - far_plain_zeros) / static_cast<double>(far_points - far_plain_zeros);
+  EXPECT_NEAR(added, 0.5, 0.05);
+}
+
 TEST(FittedSensor, DeskewingMovesPointsOnlyWhenTheEgoMoves) {
   SimulatorParams p = paramsWith(fittedSensor());
   p.ego_speed_min = p.ego_speed_max = 10.0;

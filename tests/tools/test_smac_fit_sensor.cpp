@@ -44,10 +44,45 @@ TEST(SmacFitSensor, RecoversTheSensorOfSimulatedScans) {
     EXPECT_EQ(s.lasers[l].sector_drop.size(), 32u);
   }
   EXPECT_FALSE(s.remission_transfer.empty());
+  EXPECT_TRUE(s.remission_by_range.empty());  // only with --remission-by-range
   // The fitted file drives the simulator.
   const auto again = runTool("smac_simulate", {"--out", dir.file("sim2"), "--sequences", "00", "--scans", "1", "--seed",
                                                "4", "--sensor", out, "--threads", "1"});
   EXPECT_EQ(again.exit_code, 0) << again.output;
+}
+
+TEST(SmacFitSensor, FitsTheRemissionFallOffWithRange) {
+  ScratchDir dir;
+  // Scans of the shipped HDL-64E with a known fall-off: halved and half of them zeroed from 35 m.
+  SensorParams truth = SensorParams::preset("hdl64");
+  truth.remission_by_range = {{30.0, 1.0, 0.0}, {35.0, 0.5, 0.5}};
+  writeSensorFile(dir.file("truth.yaml"), truth);
+  const auto sim = runTool("smac_simulate", {"--out", dir.file("sim"), "--sequences", "00", "--scans", "4", "--seed", "3",
+                                             "--sensor", dir.file("truth.yaml"), "--threads", "2"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string out = dir.file("fitted.yaml");
+  const auto fit = runTool("smac_fit_sensor",
+                           {"--labelled", dir.file("sim"), "--sim-scans", "3", "--remission-by-range", "--out", out});
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  const SensorParams s = SensorParams::load(out);
+  ASSERT_FALSE(s.remission_by_range.empty());
+  int far_rows = 0;
+  for (const RemissionRangeRow& row : s.remission_by_range) {
+    if (row.range < 25.0) {  // inside the transfer's range: no fall-off by construction
+      EXPECT_EQ(row.gain, 1.0) << row.range;
+      EXPECT_EQ(row.zero, 0.0) << row.range;
+    }
+    if (row.range > 37.0) {
+      ++far_rows;
+      EXPECT_NEAR(row.gain, 0.5, 0.15) << row.range;
+      EXPECT_NEAR(row.zero, 0.5, 0.15) << row.range;
+    }
+  }
+  EXPECT_GT(far_rows, 0);
+  // Without labelled frames there is nothing to fit it from.
+  const auto refused = runTool("smac_fit_sensor", {"--scans", dir.file("sim"), "--remission-by-range", "--out", dir.file("x.yaml")});
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--labelled"), std::string::npos) << refused.output;
 }
 
 TEST(SmacFitSensor, RefusesScansNotInLaserOrderAndBadRoots) {

@@ -40,6 +40,10 @@ TEST(SmacSimReport, RealScansOfThreeLayoutsNextToSimulatedOnes) {
       std::distance(std::sregex_iterator(r.output.begin(), r.output.end(), check_line), std::sregex_iterator());
   EXPECT_GE(checks, 11) << r.output;
   EXPECT_NE(r.output.find("remission TV distance, terrain"), std::string::npos);
+  // Remission by range: one row per 10 m bin, real / simulated, the last open-ended.
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(\| 0-10 \| [0-9]+ \| [0-9]+ \| 0\.[0-9]{3} / 0\.[0-9]{3} \|)")))
+      << r.output;
+  EXPECT_NE(r.output.find("| >= 50 |"), std::string::npos) << r.output;
   ASSERT_TRUE(fs::exists(png));
   EXPECT_GT(fs::file_size(png), 1000u);
   // The PNG's text twin: its title, both captions, the axes and the depth key.

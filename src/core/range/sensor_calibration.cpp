@@ -63,6 +63,19 @@ double RemissionTransferTable::apply(double remission) const {
   return transfer_->applyAt(remission, hi);
 }
 
+RemissionRangeRow SensorParams::remissionAtRange(double range) const {
+  const std::vector<RemissionRangeRow>& t = remission_by_range;
+  if (t.empty()) return {range, 1.0, 0.0};
+  if (range <= t.front().range) return {range, t.front().gain, t.front().zero};
+  if (range >= t.back().range) return {range, t.back().gain, t.back().zero};
+  const auto hi = std::upper_bound(t.begin(), t.end(), range,
+                                   [](double r, const RemissionRangeRow& row) { return r < row.range; });
+  const RemissionRangeRow& a = *(hi - 1);
+  const RemissionRangeRow& b = *hi;
+  const double w = (range - a.range) / (b.range - a.range);
+  return {range, a.gain + w * (b.gain - a.gain), a.zero + w * (b.zero - a.zero)};
+}
+
 void readSensorCalibration(const detail::YamlMap& root, SensorParams& s) {
   if (const YAML::Node lasers = root["lasers"]) {
     if (!lasers.IsSequence()) throw Error("'lasers' must be a list of " + std::string(kLaserColumns));
@@ -79,6 +92,15 @@ void readSensorCalibration(const detail::YamlMap& root, SensorParams& s) {
       throw Error("'laser_sector_drop' needs one list per laser (" + std::to_string(s.lasers.size()) + ")");
     for (std::size_t i = 0; i < sectors.size(); ++i)
       s.lasers[i].sector_drop = numbers(sectors[i], "laser_sector_drop " + std::to_string(i));
+  }
+  if (const YAML::Node rows = root["remission_by_range"]) {
+    if (!rows.IsSequence()) throw Error("'remission_by_range' must be a list of [range, gain, zero]");
+    s.remission_by_range.clear();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::vector<double> v = numbers(rows[i], "remission_by_range row " + std::to_string(i));
+      if (v.size() != 3) throw Error("remission_by_range row " + std::to_string(i) + " needs 3 numbers [range, gain, zero]");
+      s.remission_by_range.push_back({v[0], v[1], v[2]});
+    }
   }
   if (const YAML::Node transfer = root["remission_transfer"]) {
     if (!transfer.IsMap()) throw Error("'remission_transfer' must map raw class ids to {from: [...], to: [...]}");
@@ -113,6 +135,15 @@ void validateSensorCalibration(const SensorParams& s) {
     if (l.sector_drop.size() > 4096) throw Error(name + ": more than 4096 drop sectors");
     for (double d : l.sector_drop)
       if (!(d >= 0.0 && d <= 1.0)) throw Error(name + ": sector drops must be within [0, 1]");
+  }
+  if (s.remission_by_range.size() > 4096) throw Error("remission_by_range: more than 4096 rows");
+  for (std::size_t i = 0; i < s.remission_by_range.size(); ++i) {
+    const RemissionRangeRow& r = s.remission_by_range[i];
+    const std::string name = "remission_by_range row " + std::to_string(i);
+    if (!std::isfinite(r.range) || r.range < 0.0 || r.range > 10000.0) throw Error(name + ": range must be within [0, 10000] m");
+    if (i > 0 && !(r.range > s.remission_by_range[i - 1].range)) throw Error(name + ": ranges must ascend strictly");
+    if (!(r.gain >= 0.0 && r.gain <= 10.0)) throw Error(name + ": gain must be within [0, 10]");
+    if (!(r.zero >= 0.0 && r.zero <= 1.0)) throw Error(name + ": zero must be within [0, 1]");
   }
   for (const auto& [id, t] : s.remission_transfer) {
     const std::string name = "remission_transfer " + std::to_string(id);
@@ -166,6 +197,10 @@ void writeSensorFile(const std::string& path, const SensorParams& s, const std::
         o << "]\n";
       }
     }
+  }
+  if (!s.remission_by_range.empty()) {
+    o << "# remission by range, applied after the transfer: [range_m, gain, zero probability]\nremission_by_range:\n";
+    for (const RemissionRangeRow& r : s.remission_by_range) o << "  - [" << r.range << ", " << r.gain << ", " << r.zero << "]\n";
   }
   const std::string text = o.str();
   writeFileAtomic(path, text.data(), text.size());

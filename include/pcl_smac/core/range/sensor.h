@@ -54,6 +54,15 @@ class RemissionTransferTable {
   std::vector<std::uint32_t> first_;  ///< per bin, the first index >= 1 whose quantile is at least the bin's start
 };
 
+/// One row of the stored remission's dependence on range (smac_fit_sensor): at `range`
+/// metres a return's remission is multiplied by `gain`, and it is stored as 0 with
+/// probability `zero` (real HDL-64E returns darken and vanish to 0 beyond about 30 m).
+struct RemissionRangeRow {
+  double range = 0.0;
+  double gain = 1.0;
+  double zero = 0.0;
+};
+
 /// Geometry of a spinning LiDAR and of its range image.
 struct SensorParams {
   std::string name;              ///< Preset or file name, for messages.
@@ -76,6 +85,12 @@ struct SensorParams {
   std::vector<LaserGeometry> lasers;
   /// Remission transfer by raw semantic id (simulator); classes without one keep the raw model.
   std::map<int, RemissionTransfer> remission_transfer;
+  /// Remission by range (simulator), applied after the transfer; rows ascending in range,
+  /// interpolated linearly between them and constant beyond the first and the last. Empty:
+  /// remission does not depend on range.
+  std::vector<RemissionRangeRow> remission_by_range;
+  /// The gain and zero probability of remission_by_range at `range` (gain 1, zero 0 when empty).
+  RemissionRangeRow remissionAtRange(double range) const;
 
   /// Velodyne HDL-64E as SemanticKITTI methods project it: 64 x 2048, +3 / -25 deg;
   /// beams follow the spec sheet's two-block elevation table (+2.0 .. -24.8 deg). Preset
@@ -96,7 +111,7 @@ struct SensorParams {
   /// Known preset names.
   static std::vector<std::string> presetNames();
   /// Loads a sensor YAML file: optional `base: <preset>` then any field above by name
-  /// (`lasers` and `remission_transfer` as writeSensorFile writes them).
+  /// (`lasers`, `remission_transfer` and `remission_by_range` as writeSensorFile writes them).
   static SensorParams load(const std::string& path);
   /// A preset name, or a path to a YAML file when `name_or_path` ends in .yaml/.yml.
   static SensorParams fromNameOrFile(const std::string& name_or_path);
@@ -109,8 +124,8 @@ struct SensorParams {
   /// image); the projection needs about 48 bytes per pixel.
   static constexpr long long kMaxImagePixels = 1LL << 24;
   /// Throws pcl_smac::Error when a field is out of range (non-positive size, more than
-  /// kMaxImagePixels pixels, empty fov, fewer fitted lasers than image rows, a laser or a
-  /// remission transfer out of range).
+  /// kMaxImagePixels pixels, empty fov, fewer fitted lasers than image rows, a laser, a
+  /// remission transfer or a remission-by-range row out of range).
   void validate() const;
 };
 
