@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
         ("init", po::value(&init), "start from this model's weights and architecture (warm start, fine-tuning)")
         ("randomize", po::value(&randomize)->default_value(true),
          "domain randomisation of the simulated scans (sensor height, pitch, roll, laser jitter, drop, remission gain and gamma)")
+        ("remission-dropout", po::value(&o.augment.remission_dropout)->default_value(0.0),
+         "probability that a training scan's remission is replaced by its mean, so that the network also reads shape alone (0-1)")
         ("resume", po::bool_switch(&resume), "continue from DIR/checkpoint.ckpt (exactly)")
         ("steps", po::value(&o.steps)->default_value(4000), "optimisation steps")
         ("batch", po::value(&o.batch)->default_value(2), "crops per step (per process with --world-size)")
@@ -134,6 +136,9 @@ int main(int argc, char** argv) {
     if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
       throw fileError(out, "exists and is not a directory; --out names the run directory");
     o.out_dir = out;
+    if (!(o.augment.remission_dropout >= 0 && o.augment.remission_dropout <= 1))
+      throw tools::UsageError{"--remission-dropout is a probability in [0, 1], not " +
+                              std::to_string(o.augment.remission_dropout)};
     if (precision == "float64")
       o.precision = torch::kDouble;
     else if (precision != "float32")

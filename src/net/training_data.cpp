@@ -35,6 +35,12 @@ LabeledScan augment(const LabeledScan& scan, const AugmentParams& params, std::m
       p.z += noise(rng);
     }
   }
+  if (params.remission_dropout > 0 && uni(rng) < params.remission_dropout && !out.cloud.empty()) {
+    double sum = 0;
+    for (const auto& p : out.cloud.points) sum += p.intensity;
+    const float mean = static_cast<float>(sum / static_cast<double>(out.cloud.size()));
+    for (auto& p : out.cloud.points) p.intensity = mean;
+  }
   return out;
 }
 

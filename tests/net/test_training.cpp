@@ -353,3 +353,35 @@ TEST(TrainingData, ClassBalancedCropsOfAnUnlabelledImageAreUniform) {
   EXPECT_THROW(chooseCropColumn(ex, 101, 0.5, rng), Error);
   EXPECT_THROW(chooseCropColumn(ex, 0, 0.5, rng), Error);
 }
+
+TEST(TrainingData, RemissionDropoutFlattensTheRemissionOfAScan) {
+  const LabeledScan scan = sampleScan();
+  ASSERT_GT(scan.cloud.size(), 100u);
+  AugmentParams always;
+  always.remission_dropout = 1.0;
+  std::mt19937_64 rng(3);
+  const LabeledScan flat = augment(scan, always, rng);
+  double sum = 0;
+  for (const auto& p : scan.cloud.points) sum += p.intensity;
+  const float mean = static_cast<float>(sum / static_cast<double>(scan.cloud.size()));
+  for (const auto& p : flat.cloud.points) ASSERT_FLOAT_EQ(p.intensity, mean);
+  EXPECT_EQ(flat.labels, scan.labels);
+
+  // Off (the default): the remission is kept, and the geometry is the same as with the
+  // knob on but not firing, since an off knob draws no number.
+  std::mt19937_64 a(5), b(5);
+  const LabeledScan kept = augment(scan, AugmentParams(), a);
+  bool varied = false;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    ASSERT_EQ(kept.cloud.points[i].intensity, scan.cloud.points[i].intensity);
+    varied = varied || kept.cloud.points[i].intensity != kept.cloud.points[0].intensity;
+  }
+  EXPECT_TRUE(varied);
+  AugmentParams never;
+  never.remission_dropout = 1e-300;  // on, but never fires
+  const LabeledScan drawn = augment(scan, never, b);
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    ASSERT_EQ(drawn.cloud.points[i].x, kept.cloud.points[i].x);
+    ASSERT_EQ(drawn.cloud.points[i].intensity, scan.cloud.points[i].intensity);
+  }
+}

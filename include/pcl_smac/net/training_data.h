@@ -31,6 +31,10 @@ struct AugmentParams {
   double scale_min = 0.95;     ///< uniform isotropic scale
   double scale_max = 1.05;
   double jitter_std = 0.01;    ///< Gaussian xyz jitter, metres
+  /// Probability that a scan's remission is replaced by its mean remission (every point
+  /// alike), so that the network also learns to read the classes from shape alone. 0 draws
+  /// no number, so the other augmentations replay as without it.
+  double remission_dropout = 0.0;
 };
 
 /// Returns an augmented copy of `scan` (labels unchanged). Deterministic for `rng`.
