@@ -90,6 +90,7 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   h << "sma_cell_size " << info.sma.cell_size << "\n";
   h << "sma_kernel " << info.sma.kernel_size << "\n";
   h << "bfs_radius " << info.bfs_radius << "\n";
+  if (info.remission_input == ModelInfo::RemissionInput::kScanMean) h << "remission_input scan-mean\n";
   for (const auto& [k, v] : info.notes) {
     std::string clean = v;
     for (auto& ch : clean)
@@ -161,6 +162,12 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     requirePositive(info.sma.kernel_size, "sma_kernel", source);
     info.bfs_radius = parseNumber<double>(kv, "bfs_radius", source);
     requirePositive(info.bfs_radius, "bfs_radius", source);
+    if (const auto it = kv.find("remission_input"); it != kv.end()) {
+      if (it->second == "scan-mean")
+        info.remission_input = ModelInfo::RemissionInput::kScanMean;
+      else if (it->second != "per-pixel")
+        throw fileError(source, "header field 'remission_input' is 'per-pixel' or 'scan-mean', not '" + it->second + "'");
+    }
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.rfind(source, 0) == 0) throw;

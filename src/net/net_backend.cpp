@@ -18,6 +18,21 @@
 
 namespace pcl_smac::net {
 
+namespace {
+constexpr int kRemissionChannel = 4, kOccupancyChannel = 5;
+}  // namespace
+
+void NetBackend::flattenRemission(torch::Tensor& input, const RangeImage& image) const {
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < image.pixelCount(); ++i)
+    if (image.pixel_point[i] >= 0) sum += image.remission[i], ++count;
+  if (count == 0) return;
+  const ChannelNormalization& n = model_.info.normalization;
+  const double value = (sum / static_cast<double>(count) - n.mean[kRemissionChannel]) / n.std[kRemissionChannel];
+  input.select(1, kRemissionChannel).copy_(input.select(1, kOccupancyChannel) * value);
+}
+
 NetBackend::NetBackend(LoadedModel model, std::string name, InferenceOptions options)
     : model_(std::move(model)), name_(std::move(name)), options_(options) {
   model_.net->eval();
@@ -85,6 +100,7 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   std::vector<torch::Tensor> inputs, geometries;
   for (const RangeImage* image : images) {
     auto [input, geometry] = imageTensors(*image);
+    if (model_.info.remission_input == ModelInfo::RemissionInput::kScanMean) flattenRemission(input, *image);
     inputs.push_back(input);
     geometries.push_back(geometry);
   }

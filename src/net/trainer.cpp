@@ -91,6 +91,7 @@ ModelInfo Trainer::modelInfo() const {
   info.normalization = projection_.normalization();
   info.sma = opt_.sma;
   info.bfs_radius = opt_.bfs_radius;
+  if (opt_.augment.remission_dropout >= 1.0) info.remission_input = ModelInfo::RemissionInput::kScanMean;
   info.notes = opt_.notes;
   info.notes["step"] = std::to_string(step_);
   info.notes["seed"] = std::to_string(opt_.seed);

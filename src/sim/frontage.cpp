@@ -215,6 +215,11 @@ void Frontage::boundary(const Road& road, int side, float s0, float s1, float de
   const float h = kind == 1 ? (rng_.chance(0.25) ? u(1.8, 3.0) : u(0.7, 1.7)) : u(0.9, 2.0);
   const auto t = kind == 0 ? stuff(kFence, u(0.3, 0.5), 0.05f, 0.3f)
                            : (kind == 1 ? foliage(u(0.35, 0.5)) : stuff(kOtherStructure, u(0.35, 0.5)));
+  // Whether this fence is a low railing (SceneParams::low_fence_share), and its shape: from
+  // their own stream, so that every other draw of the scene stays as it was.
+  constexpr std::uint64_t kLowFenceStream = 0x7A11;
+  Rng railing_rng = rng_.fork(kLowFenceStream);
+  const bool railing = kind == 0 && railing_rng.uniform() < p_.low_fence_share;
   const float step = 4.5f;
   for (float s = s0; s < s1 - 0.5f; s += step) {
     const float sm = s + std::min(step, s1 - s) / 2, half = std::min(step, s1 - s) / 2;
@@ -226,10 +231,38 @@ void Frontage::boundary(const Road& road, int side, float s0, float s1, float de
     if (kind == 1) {  // hedge: an irregular elongated blob per segment
       const float hk = h * u(0.85, 1.15);
       m_.addBlob(pose, V3(0, 0, hk / 2 - 0.1f), V3(half + 0.4f, u(0.4, 0.7), hk / 2 + 0.1f), 4, 8, 0.25f, rng_, t);
+    } else if (railing) {
+      lowRailing(pose, half, railing_rng);
     } else {
       m_.addBox(pose, V3(-half, -0.04f, -0.1f), V3(half, 0.04f, h), t);
       if (kind == 0) m_.addBar(pose, V3(-half, 0, -0.1f), V3(-half, 0, h + 0.05f), 0.04f, 4, stuff(kFence, 0.35f));
     }
+  }
+}
+
+void Frontage::lowRailing(const Eigen::Affine3f& pose, float half, Rng& r) {
+  const auto ru = [&r](double a, double b) { return static_cast<float>(r.uniform(a, b)); };
+  const float h = ru(0.5, 1.1), post_radius = ru(0.025, 0.05), rail_radius = ru(0.02, 0.04);
+  const std::uint32_t metal = stuff(kFence, ru(0.25, 0.45));
+  // Posts at both ends and every 1.2-2.5 m between.
+  const int bays = std::max(1, static_cast<int>(std::round(2 * half / ru(1.2, 2.5))));
+  for (int i = 0; i <= bays; ++i) {
+    const float x = -half + 2 * half * static_cast<float>(i) / static_cast<float>(bays);
+    m_.addBar(pose, V3(x, 0, -0.1f), V3(x, 0, h + 0.03f), post_radius, 4, metal);
+  }
+  // A top rail, and below it a mid and a kick rail, or balusters, or a mesh panel.
+  m_.addBar(pose, V3(-half, 0, h), V3(half, 0, h), rail_radius, 4, metal);
+  const double infill = r.uniform();
+  if (infill < 0.3) {
+    m_.addBar(pose, V3(-half, 0, h * 0.5f), V3(half, 0, h * 0.5f), rail_radius, 4, metal);
+    m_.addBar(pose, V3(-half, 0, 0.1f), V3(half, 0, 0.1f), rail_radius, 4, metal);
+  } else if (infill < 0.6) {
+    const float pitch = ru(0.1, 0.2), radius = ru(0.008, 0.015);
+    m_.addBar(pose, V3(-half, 0, 0.1f), V3(half, 0, 0.1f), rail_radius, 4, metal);
+    for (float x = -half + pitch; x < half - pitch / 2; x += pitch)
+      m_.addBar(pose, V3(x, 0, 0.1f), V3(x, 0, h), radius, 3, metal);
+  } else {
+    m_.addBox(pose, V3(-half, -0.01f, 0.05f), V3(half, 0.01f, h), stuff(kFence, ru(0.25, 0.45), 0.05f, ru(0.1, 0.5)));
   }
 }
 

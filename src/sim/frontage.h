@@ -47,6 +47,9 @@ class Frontage : public ScenePart {
   void facadeRelief(const Eigen::Affine3f& pose, const FacadeGrid& grid, std::uint32_t wall);
   /// A fence, hedge or wall along the outer edge of the sidewalk, `depth` metres behind it.
   void boundary(const Road& road, int side, float s0, float s1, float depth);
+  /// A low railing (SceneParams::low_fence_share) of one fence segment, 2 `half` long along
+  /// local x: posts, a top rail, and rails, balusters or a mesh panel below it.
+  void lowRailing(const Eigen::Affine3f& pose, float half, Rng& r);
   /// A green chunk: a shrub band or a boundary, trees and bushes, a far row of trees or a
   /// building, and sometimes clutter.
   void green(int r, int side, float s0, float s1);

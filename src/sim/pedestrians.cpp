@@ -59,7 +59,8 @@ void Pedestrians::addZebraCrossers(int r) {
 void Pedestrians::placePerson(const V2& c, float yaw, int r, bool walking, float s, float lat, float speed) {
   if (!reserve({c, V2(0.22f, 0.22f), yaw})) return;
   const float height = static_cast<float>(rng_.normalClamped(1.72, 0.1, 1.2, 2.0));
-  const float z = inCarriage(c, -1, -0.05f) ? 0.0f : scene_.roads[r].curb_height;
+  // On the carriageway: its camber (a walker's own path adds its road's camber when it moves).
+  const float z = inCarriage(c, -1, -0.05f) ? (walking ? 0.0f : carriageZ(c)) : scene_.roads[r].curb_height;
   if (walking) {
     MovingThing thing;
     thing.road = r;

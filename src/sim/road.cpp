@@ -1,8 +1,15 @@
 #include "pcl_smac/sim/road.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pcl_smac::sim {
+
+float Road::surfaceZ(float lateral) const {
+  const float half = lanesHalfWidth();
+  if (crown <= 0.0f || half <= 0.0f) return 0.0f;
+  return crown * std::max(0.0f, 1.0f - std::abs(lateral) / half);
+}
 
 Eigen::Vector2f Road::point(float s, float lateral) const {
   const float h = headingAt(s);

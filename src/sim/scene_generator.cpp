@@ -85,6 +85,9 @@ void SceneParams::validate() const {
   check(curve_probability >= 0.0 && curve_probability <= 1.0, "curve_probability must be in [0, 1]");
   check(marked_parking_share >= 0.0 && marked_parking_share <= 1.0, "marked_parking_share must be in [0, 1]");
   check(terraced_street_share >= 0.0 && terraced_street_share <= 1.0, "terraced_street_share must be in [0, 1]");
+  check(low_fence_share >= 0.0 && low_fence_share <= 1.0, "low_fence_share must be in [0, 1]");
+  check(road_crossfall >= 0.0 && road_crossfall <= 0.08, "road_crossfall must be in [0, 0.08]");
+  check(curb_height_min >= 0.0 && curb_height_min <= 0.16, "curb_height_min must be in [0, 0.16]");
   check(foliage_depth_scatter >= 0.0 && foliage_depth_scatter <= 1.0, "foliage_depth_scatter must be in [0, 1] metres");
   check(stuff_remission_texture >= 0.0 && stuff_remission_texture <= 1.0, "stuff_remission_texture must be in [0, 1]");
   check(stuff_remission_texture_scale >= 0.1 && stuff_remission_texture_scale <= 100.0,
@@ -128,14 +131,14 @@ Eigen::Affine3f MovingThing::poseAt(const std::vector<Road>& roads, double t) co
   const Road& path = roads[static_cast<std::size_t>(road)];
   const float st = s + static_cast<float>(speed * t);
   const Eigen::Vector2f q = path.point(st, lateral);
-  return poseXYZYaw(q.x(), q.y(), 0.0f, path.headingAt(st));
+  return poseXYZYaw(q.x(), q.y(), path.surfaceZ(lateral), path.headingAt(st));
 }
 
 Eigen::Affine3f Scene::egoPoseAt(double t) const {
   const Road& road = roads.front();
   const float s = static_cast<float>(ego_speed * t);
   const Eigen::Vector2f q = road.point(s, ego_lateral);
-  return poseXYZYaw(q.x(), q.y(), 0.0f, road.headingAt(s));
+  return poseXYZYaw(q.x(), q.y(), road.surfaceZ(ego_lateral), road.headingAt(s));
 }
 
 Scene generateScene(const SceneParams& params, std::uint64_t seed, double ego_speed, double ego_travel) {

@@ -60,6 +60,15 @@ bool ScenePart::inCarriage(const V2& q, int except, float margin) const {
   return onAnyRoad(scene_.roads, q, except, margin, &Road::curbOffset);
 }
 
+float ScenePart::carriageZ(const V2& q) const {
+  float z = 0.0f;
+  for (const Road& road : scene_.roads) {
+    const V2 sl = road.project(q);
+    if (sl.x() >= road.s_begin && sl.x() <= road.s_end) z = std::max(z, road.surfaceZ(sl.y()));
+  }
+  return z;
+}
+
 bool ScenePart::inCorridor(const V2& q, int except, float margin) const {
   return onAnyRoad(scene_.roads, q, except, margin, &Road::corridorOffset);
 }

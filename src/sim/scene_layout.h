@@ -92,6 +92,9 @@ class ScenePart {
   bool footprintClear(const Footprint& f, float margin) const;
   /// Pose at arc length s and lateral offset of a road, facing along it (plus `yaw_offset`).
   Eigen::Affine3f roadPose(const Road& road, float s, float lateral, float z, float yaw_offset = 0.0f) const;
+  /// Height of the carriageway at q: the highest camber of the roads whose span covers q
+  /// (0 off the driving lanes).
+  float carriageZ(const V2& q) const;
   /// Ground height at q.
   float groundZ(const V2& q) const { return layout_.terrain.height(scene_.roads, q.x(), q.y()); }
 

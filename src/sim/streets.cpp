@@ -31,7 +31,7 @@ void Streets::layOutRoads() {
       main.sidewalk_width[side] = u(1.5, 2.5);
       main.verge_width[side] = 0.0f;
     }
-  main.curb_height = u(0.1, 0.16);
+  main.curb_height = u(p_.curb_height_min, 0.16);
   if (rng_.chance(p_.curve_probability)) {
     const float turn = rng_.chance(0.5) ? 1.f : -1.f;
     main.curvature = turn / u(60, 250);
@@ -57,6 +57,13 @@ void Streets::layOutRoads() {
     cross.s_begin = rng_.chance(0.3) ? -1.0f : -extent * 0.8f;  // sometimes a T junction
     cross.s_end = extent * 0.8f;
     scene_.roads.push_back(cross);
+  }
+  // Each street's camber, from its own stream: the other draws stay as they were.
+  constexpr std::uint64_t kCamberStream = 0xCA3B;
+  Rng camber = rng_.fork(kCamberStream);
+  for (Road& road : scene_.roads) {
+    const float crossfall = static_cast<float>(camber.uniform(0.3, 1.0) * p_.road_crossfall);
+    road.crown = std::min(0.12f, crossfall * road.lanesHalfWidth());
   }
 }
 
@@ -101,11 +108,19 @@ void Streets::addRoadSurface(int r) {
       const V2 a = road.point(s, l0), b = road.point(s1, l0), c = road.point(s1, l1), d = road.point(s, l1);
       m_.addQuad(V3(a.x(), a.y(), z), V3(b.x(), b.y(), z), V3(c.x(), c.y(), z), V3(d.x(), d.y(), z), t);
     };
+    // A strip from l0 to l1 whose height follows the camber (linear between the two edges).
+    auto cambered = [&](float l0, float l1, float lift, std::uint32_t t) {
+      const float zr = 0.001f * static_cast<float>(r) + lift;
+      const float z0 = road.surfaceZ(l0) + zr, z1 = road.surfaceZ(l1) + zr;
+      const V2 a = road.point(s, l0), b = road.point(s1, l0), c = road.point(s1, l1), d = road.point(s, l1);
+      m_.addQuad(V3(a.x(), a.y(), z0), V3(b.x(), b.y(), z0), V3(c.x(), c.y(), z1), V3(d.x(), d.y(), z1), t);
+    };
     auto vertical = [&](float l, float z0, float z1, std::uint32_t t) {
       const V2 a = road.point(s, l), b = road.point(s1, l);
       m_.addQuad(V3(a.x(), a.y(), z0), V3(b.x(), b.y(), z0), V3(b.x(), b.y(), z1), V3(a.x(), a.y(), z1), t);
     };
-    quad(-lanes, lanes, 0.0f, asphalt);
+    cambered(-lanes, 0.0f, 0.0f, asphalt);
+    cambered(0.0f, lanes, 0.0f, asphalt);
     for (int side = 0; side < 2; ++side) {
       const float sg = side == 0 ? -1.0f : 1.0f;
       const V2 mid_parking = road.point(sm, sg * (lanes + road.parking_width[side] / 2));
@@ -121,13 +136,16 @@ void Streets::addRoadSurface(int r) {
     if (inCarriage(road.point(sm, 0), r, 1.5f)) continue;
     const float z = 0.006f;
     const bool dash_on = std::fmod(s - road.s_begin, 8.0f) < 4.0f;
-    if (centre_line && (!dashed_centre || dash_on)) quad(-0.06f, 0.06f, z, paint);
-    if (road.lanes_per_direction == 2 && dash_on) {
-      quad(road.lane_width - 0.06f, road.lane_width + 0.06f, z, paint);
-      quad(-road.lane_width - 0.06f, -road.lane_width + 0.06f, z, paint);
+    if (centre_line && (!dashed_centre || dash_on)) {
+      cambered(-0.06f, 0.0f, z, paint);
+      cambered(0.0f, 0.06f, z, paint);
     }
-    if (edge_lines && marked[0] && road.parking_width[0] > 0) quad(-lanes + 0.05f, -lanes + 0.17f, z, paint);
-    if (edge_lines && marked[1] && road.parking_width[1] > 0) quad(lanes - 0.17f, lanes - 0.05f, z, paint);
+    if (road.lanes_per_direction == 2 && dash_on) {
+      cambered(road.lane_width - 0.06f, road.lane_width + 0.06f, z, paint);
+      cambered(-road.lane_width - 0.06f, -road.lane_width + 0.06f, z, paint);
+    }
+    if (edge_lines && marked[0] && road.parking_width[0] > 0) cambered(-lanes + 0.05f, -lanes + 0.17f, z, paint);
+    if (edge_lines && marked[1] && road.parking_width[1] > 0) cambered(lanes - 0.17f, lanes - 0.05f, z, paint);
   }
   // Zebra crossings and stop lines in front of each crossing street.
   for (int o = 0; o < static_cast<int>(scene_.roads.size()); ++o) {
@@ -140,8 +158,8 @@ void Streets::addRoadSurface(int r) {
       for (float l = -lanes + 0.3f; l < lanes - 0.5f; l += 1.0f) {
         const V2 a = road.point(sz - 1.5f, l), b = road.point(sz + 1.5f, l), c = road.point(sz + 1.5f, l + 0.5f),
                  d = road.point(sz - 1.5f, l + 0.5f);
-        m_.addQuad(V3(a.x(), a.y(), 0.006f), V3(b.x(), b.y(), 0.006f), V3(c.x(), c.y(), 0.006f),
-                   V3(d.x(), d.y(), 0.006f), paint);
+        const float za = road.surfaceZ(l) + 0.006f, zc = road.surfaceZ(l + 0.5f) + 0.006f;
+        m_.addQuad(V3(a.x(), a.y(), za), V3(b.x(), b.y(), za), V3(c.x(), c.y(), zc), V3(d.x(), d.y(), zc), paint);
       }
     }
   }

@@ -48,7 +48,7 @@ void Vehicles::addParkedRow(int r, int side) {
     const float yaw = road.headingAt(sm) + (side == 1 ? kPi : 0.0f) + u(-0.03, 0.03);
     const Footprint f{c, V2(size.length / 2, size.width / 2), yaw};
     if (!inCarriage(c, r, 6.0f) && reserve(f)) {
-      const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), 0, yaw);
+      const Eigen::Affine3f pose = poseXYZYaw(c.x(), c.y(), carriageZ(c), yaw);
       const ThingLabel label{semantic, newInstance(), carAlbedo()};
       if (semantic == kTruck)
         addTruck(m_, pose, size, rng_.chance(0.3), label, rng_);
@@ -156,7 +156,7 @@ void Vehicles::addJunctionQueues(int r) {
       const V2 c = cross.point(sm, lat);
       const float yaw = cross.headingAt(sm) + (dir > 0 ? kPi : 0.0f);
       if (!reserve({c, V2(size.length / 2, size.width / 2), yaw})) break;
-      addCar(m_, poseXYZYaw(c.x(), c.y(), 0, yaw), size, body, {kCar, newInstance(), carAlbedo()}, rng_);
+      addCar(m_, poseXYZYaw(c.x(), c.y(), carriageZ(c), yaw), size, body, {kCar, newInstance(), carAlbedo()}, rng_);
       s -= static_cast<float>(dir) * (size.length + u(0.8, 2.5));
     }
   }

@@ -146,3 +146,42 @@ TEST(NetBackend, RangeImageOfTheWrongSizeIsAnError) {
   image.input.resize(image.input.size() - 6);
   EXPECT_THROW(backend->predict(image), pcl_smac::Error);
 }
+
+// A model that reads shape alone sees every pixel's remission as the image's mean: two scans
+// with the same points and the same mean remission, spread differently, give the same
+// prediction; a per-pixel model tells them apart.
+TEST(NetBackend, ScanMeanRemissionModelReadsShapeAlone) {
+  Cloud spread = ringCloud(800, 4), flat = spread;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(0.0f, 0.6f);
+  for (auto& p : spread) p.intensity = u(rng);
+  auto per_pixel = tinyBackend();
+  const RangeProjection projection(per_pixel->sensor());
+  const RangeImage spread_image = projection.project(spread);
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < spread_image.pixelCount(); ++i)
+    if (spread_image.pixel_point[i] >= 0) sum += spread_image.remission[i], ++count;
+  ASSERT_GT(count, 100u);
+  for (auto& p : flat) p.intensity = static_cast<float>(sum / static_cast<double>(count));
+  const RangeImage flat_image = projection.project(flat);
+  ASSERT_EQ(flat_image.pixel_point, spread_image.pixel_point);
+
+  EXPECT_NE(per_pixel->predict(spread_image).features, per_pixel->predict(flat_image).features);
+
+  LoadedModel m;
+  m.info.config.base_width = 4;
+  m.info.config.num_classes = ClassConfig::loadDefault().numClasses();
+  m.info.sensor.height = 16;
+  m.info.sensor.width = 128;
+  m.info.remission_input = ModelInfo::RemissionInput::kScanMean;
+  torch::manual_seed(3);
+  m.net = SmacNet(m.info.config);
+  NetBackend shape_alone(std::move(m), "shape alone");
+  const PixelPrediction a = shape_alone.predict(spread_image), b = shape_alone.predict(flat_image);
+  ASSERT_EQ(a.features.size(), b.features.size());
+  for (std::size_t i = 0; i < a.features.size(); ++i) ASSERT_NEAR(a.features[i], b.features[i], 1e-5f) << i;
+  EXPECT_EQ(a.semantic, b.semantic);
+  // The flattened per-pixel model on the flat scan is the shape-alone model on either.
+  EXPECT_EQ(per_pixel->predict(flat_image).semantic, a.semantic);
+}

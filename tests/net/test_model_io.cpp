@@ -332,3 +332,23 @@ TEST(NetBackendBatch, MemoryEstimateIsMeasuredAndLinear) {
   NetBackend wide_backend(LoadedModel{wide_net, wide}, "wide");
   EXPECT_GT(wide_backend.estimateBatchBytes(1, 16, 256), one);
 }
+
+// The remission input: absent from the header for a per-pixel model (files as before),
+// "scan-mean" round-trips, and any other value is refused naming the file.
+TEST(ModelIo, RemissionInputRoundTripsAndBadValuesAreRefused) {
+  ModelInfo info = tinyInfo();
+  SmacNet net(info.config);
+  const std::string per_pixel = serializeModel(net, info);
+  EXPECT_EQ(per_pixel.find("remission_input"), std::string::npos);
+  EXPECT_EQ(parseModel(per_pixel, "a.smac").info.remission_input, ModelInfo::RemissionInput::kPerPixel);
+  info.remission_input = ModelInfo::RemissionInput::kScanMean;
+  const std::string scan_mean = serializeModel(net, info);
+  EXPECT_NE(scan_mean.find("remission_input scan-mean\n"), std::string::npos);
+  EXPECT_EQ(parseModel(scan_mean, "b.smac").info.remission_input, ModelInfo::RemissionInput::kScanMean);
+  std::string explicit_per_pixel = scan_mean;
+  explicit_per_pixel.replace(explicit_per_pixel.find("scan-mean"), 9, "per-pixel");
+  EXPECT_EQ(parseModel(explicit_per_pixel, "c.smac").info.remission_input, ModelInfo::RemissionInput::kPerPixel);
+  std::string bad = scan_mean;
+  bad.replace(bad.find("scan-mean"), 9, "scan-max!");
+  expectErrorContaining([&] { parseModel(bad, "d.smac"); }, "d.smac", "remission_input");
+}

@@ -31,6 +31,11 @@ struct ModelInfo {
   ChannelNormalization normalization;
   SmaParams sma;
   double bfs_radius = 0.75;              ///< BFS radius r on SMA's output, metres
+  /// What the network's remission channel carries: the remission of each pixel, or (a model
+  /// trained with `--remission-dropout 1`, which reads shape alone) every occupied pixel the
+  /// image's mean remission. Written to the header only when it is the latter.
+  enum class RemissionInput { kPerPixel, kScanMean };
+  RemissionInput remission_input = RemissionInput::kPerPixel;
   std::map<std::string, std::string> notes;  ///< provenance (command, seed, commit, step...)
 };
 

@@ -14,9 +14,9 @@ namespace pcl_smac::sim {
 /// Ranges of the perturbations; each scan draws uniformly within +- the value (drop: in
 /// [0, value]). All zero means no randomisation.
 struct DomainRandomization {
-  double mount_height = 0.08;      ///< metres
-  double mount_pitch_deg = 0.5;
-  double mount_roll_deg = 0.5;
+  double mount_height = 0.12;      ///< metres
+  double mount_pitch_deg = 1.0;
+  double mount_roll_deg = 1.0;
   double laser_jitter_deg = 0.05;  ///< added to each laser's (or beam's) elevation
   double extra_drop = 0.03;        ///< added to the sensor's dropout_rate
   double remission_gain = 0.15;    ///< remission * (1 +- gain)

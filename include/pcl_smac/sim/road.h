@@ -21,6 +21,9 @@ struct Road {
   /// Per side: grass verge between the curb and the sidewalk (0 = none).
   float verge_width[2] = {0.0f, 0.0f};
   float curb_height = 0.13f;
+  /// Camber: height of the carriageway at the centreline above the outer edges of its
+  /// driving lanes, which it falls to linearly; parking strips and gutters are at 0.
+  float crown = 0.0f;
 
   /// Half width of the driving lanes.
   float lanesHalfWidth() const { return lane_width * static_cast<float>(lanes_per_direction); }
@@ -31,6 +34,8 @@ struct Road {
   /// Lateral distance to the outer edge of the sidewalk.
   float corridorOffset(int side) const { return walkOffset(side) + sidewalk_width[side]; }
 
+  /// Height of the road surface at `lateral` (the camber; 0 beyond the driving lanes).
+  float surfaceZ(float lateral) const;
   /// World point at arc length s and lateral offset (left positive).
   Eigen::Vector2f point(float s, float lateral) const;
   /// Direction of travel at s.

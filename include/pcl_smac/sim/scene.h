@@ -42,6 +42,20 @@ struct SceneParams {
   /// with an unbroken row of facades at their back edge on both sides, as in old town centres.
   /// Drawn from its own stream, so the other scenes are the same (0 = never).
   double terraced_street_share = 0.3;
+  /// Camber of the streets: each street's driving lanes fall from the centreline to their
+  /// outer edges with a crossfall drawn in [0.3, 1] times this (the crown at most 0.12 m;
+  /// things on the lanes stand on it), from its own stream; 0 = flat streets, the scenes
+  /// before. Real roads are cambered for drainage, so the road under a real scan is not one
+  /// plane at a fixed height below the sensor.
+  double road_crossfall = 0.025;
+  /// Lowest curb height in metres (curbs are drawn in [curb_height_min, 0.16]); 0.10 gives
+  /// the scenes before. Real sidewalks stand lower above the road than the simulated ones did.
+  double curb_height_min = 0.06;
+  /// Share of fences that are low railings (0.5-1.1 m: posts, a top rail, and rails,
+  /// balusters or a mesh panel below it) instead of fence panels 0.9-2 m tall: the fences
+  /// of the labelled real frames are mostly below 1 m. Drawn from its own stream, so the rest
+  /// of the scene is the same (0 = panels only, the scenes before).
+  double low_fence_share = 0.9;
   /// Mean depth in metres (exponentially distributed) behind a vegetation surface at which its
   /// returns come back (SurfaceTag::depth_scatter): real foliage is rougher than a blob's
   /// surface. Per-ray draws, so 0 gives the same scan without it.
@@ -105,7 +119,7 @@ struct Scene {
   float stuff_texture = 0.0f;
   float stuff_texture_scale = 2.0f;
   std::uint64_t texture_seed = 0;
-  /// Ground pose (z = 0) of the ego at time t: x forward along the lane.
+  /// Ground pose of the ego at time t (on its lane's surface): x forward along the lane.
   Eigen::Affine3f egoPoseAt(double t) const;
 };
 
