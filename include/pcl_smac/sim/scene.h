@@ -44,8 +44,8 @@ struct SceneParams {
   double terraced_street_share = 0.3;
   /// Camber of the streets: each street's driving lanes fall from the centreline to their
   /// outer edges with a crossfall drawn in [0.3, 1] times this (the crown at most 0.12 m;
-  /// things on the lanes stand on it), from its own stream; 0 = flat streets, the scenes
-  /// before. Real roads are cambered for drainage, so the road under a real scan is not one
+  /// things on the lanes stand on it), from its own stream; 0 = flat streets (with
+  /// curb_height_min 0.10, the scenes before). Real roads are cambered for drainage, so the road under a real scan is not one
   /// plane at a fixed height below the sensor.
   double road_crossfall = 0.025;
   /// Lowest curb height in metres (curbs are drawn in [curb_height_min, 0.16]); 0.10 gives
