@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       bar.finish();
       names += (names.empty() ? "" : ", ") + root;
     }
-    net::adaptBatchNorm(loaded.net, images);
+    net::adaptBatchNorm(loaded.net, images, loaded.info);
     loaded.info.notes["adabn"] = std::to_string(images.size()) + " scans of " + names;
     loaded.info.notes["adabn_from"] = model;
     net::saveModel(out, loaded.net, loaded.info);

@@ -1,8 +1,11 @@
 // smac_model_info: what a model file says besides its weights (architecture, sensor, input
-// normalisation, SMA / BFS parameters, provenance), and, with --sensor and --out, a copy
-// whose sensor description is replaced by a sensor file of the same range image: the
-// simulator's fields (fitted lasers, ray drop, remission transfer) change, what the
-// network sees does not.
+// normalisation, SMA / BFS parameters, remission input, provenance), and, with --out, a copy
+// with the weights unchanged and
+//  --sensor: the sensor description replaced by a sensor file of the same range image (the
+//    simulator's fields, fitted lasers, ray drop and remission transfer, change; what the
+//    network sees does not);
+//  --remission-input: what the remission channel carries at inference (per-pixel,
+//    scan-mean, or both passes averaged: for a model trained with remission dropout).
 #include <cstdio>
 #include <sstream>
 
@@ -34,7 +37,8 @@ void printInfo(const std::string& path, net::LoadedModel& m) {
   for (float v : i.normalization.mean) std::printf(" %.4g", v);
   std::printf(", std");
   for (float v : i.normalization.std) std::printf(" %.4g", v);
-  std::printf("\n  SMA cell %.3g m, kernel %d; BFS radius %.3g m\n", i.sma.cell_size, i.sma.kernel_size, i.bfs_radius);
+  std::printf("\n  remission input: %s\n", net::toString(i.remission_input).c_str());
+  std::printf("  SMA cell %.3g m, kernel %d; BFS radius %.3g m\n", i.sma.cell_size, i.sma.kernel_size, i.bfs_radius);
   for (const auto& [k, v] : i.notes) std::printf("  %s: %s\n", k.c_str(), v.c_str());
 }
 
@@ -62,30 +66,49 @@ void requireSameImage(const SensorParams& current, const SensorParams& replaceme
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_model_info", [&]() {
-    std::string model, sensor_arg, out;
-    po::options_description opts("Usage: smac_model_info MODEL.smac [--sensor SENSOR --out NEW.smac]");
+    std::string model, sensor_arg, remission_arg, out;
+    po::options_description opts(
+        "Usage: smac_model_info MODEL.smac [--sensor SENSOR] [--remission-input MODE] [--out NEW.smac]");
     opts.add_options()("help,h", "show this help")
         ("model", po::value(&model), "model file")
         ("sensor", po::value(&sensor_arg), "with --out: the sensor (preset or YAML) the copy describes; same image size, field of view and intensity scale")
-        ("out", po::value(&out), "with --sensor: the model file to write");
+        ("remission-input", po::value(&remission_arg), "with --out: per-pixel, scan-mean or both (the two passes averaged)")
+        ("out", po::value(&out), "the model file to write, with --sensor and/or --remission-input");
     po::positional_options_description pos;
     pos.add("model", 1);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts, &pos);
     if (!vm) return 0;
     if (model.empty()) throw tools::UsageError{"need MODEL.smac"};
-    if (sensor_arg.empty() != out.empty()) throw tools::UsageError{"--sensor and --out go together"};
+    const bool changes = !sensor_arg.empty() || !remission_arg.empty();
+    if (changes != !out.empty()) throw tools::UsageError{"--out goes with --sensor and/or --remission-input"};
+    std::optional<net::ModelInfo::RemissionInput> remission;
+    if (!remission_arg.empty()) {
+      try {
+        remission = net::parseRemissionInput(remission_arg);
+      } catch (const Error& e) {
+        throw tools::UsageError{std::string("--remission-input: ") + e.what()};
+      }
+    }
     net::LoadedModel m = net::readModel(model, ClassConfig::loadDefault().numClasses());
     if (out.empty()) {
       printInfo(model, m);
       return 0;
     }
     tools::refuseOverwrite(model, out);
-    const SensorParams sensor = SensorParams::fromNameOrFile(sensor_arg);
-    requireSameImage(m.info.sensor, sensor, sensor_arg);
-    m.info.notes["sensor_restamped"] = sensor_arg + " (was " + m.info.sensor.name + ")";
-    m.info.sensor = sensor;
+    if (!sensor_arg.empty()) {
+      const SensorParams sensor = SensorParams::fromNameOrFile(sensor_arg);
+      requireSameImage(m.info.sensor, sensor, sensor_arg);
+      m.info.notes["sensor_restamped"] = sensor_arg + " (was " + m.info.sensor.name + ")";
+      m.info.sensor = sensor;
+    }
+    if (remission) {
+      m.info.notes["remission_input_set"] = net::toString(*remission) + " (was " +
+                                            net::toString(m.info.remission_input) + ")";
+      m.info.remission_input = *remission;
+    }
     net::saveModel(out, m.net, m.info);
-    std::printf("wrote %s: the weights of %s, sensor %s\n", out.c_str(), model.c_str(), sensor.name.c_str());
+    std::printf("wrote %s: the weights of %s, sensor %s, remission input %s\n", out.c_str(), model.c_str(),
+                m.info.sensor.name.c_str(), net::toString(m.info.remission_input).c_str());
     return 0;
   });
 }

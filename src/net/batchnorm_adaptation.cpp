@@ -1,11 +1,11 @@
 #include "pcl_smac/net/batchnorm_adaptation.h"
 
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/net/training_data.h"
+#include "pcl_smac/net/image_tensors.h"
 
 namespace pcl_smac::net {
 
-void adaptBatchNorm(SmacNet& net, const std::vector<RangeImage>& images) {
+void adaptBatchNorm(SmacNet& net, const std::vector<RangeImage>& images, const ModelInfo& info) {
   if (images.empty()) throw Error("BatchNorm adaptation needs at least one scan");
   std::vector<std::pair<torch::nn::BatchNorm2dImpl*, c10::optional<double>>> layers;
   for (const auto& m : net->modules(/*include_self=*/false))
@@ -17,9 +17,17 @@ void adaptBatchNorm(SmacNet& net, const std::vector<RangeImage>& images) {
   net->train();
   {
     torch::NoGradGuard no_grad;
+    using RemissionInput = ModelInfo::RemissionInput;
+    const bool per_pixel = info.remission_input != RemissionInput::kScanMean;
+    const bool flattened = info.remission_input != RemissionInput::kPerPixel;
     for (const RangeImage& image : images) {
       auto [input, geometry] = imageTensors(image);
-      net->forward(torch::nan_to_num(input, 0.0, 0.0, 0.0), torch::nan_to_num(geometry, 0.0, 0.0, 0.0));
+      geometry = torch::nan_to_num(geometry, 0.0, 0.0, 0.0);
+      if (per_pixel) net->forward(torch::nan_to_num(input, 0.0, 0.0, 0.0), geometry);
+      if (flattened) {
+        flattenRemission(input, image, info.normalization);
+        net->forward(torch::nan_to_num(input, 0.0, 0.0, 0.0), geometry);
+      }
     }
   }
   for (auto& [bn, momentum] : layers) bn->options.momentum(momentum);

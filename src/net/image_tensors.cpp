@@ -28,4 +28,16 @@ std::pair<torch::Tensor, torch::Tensor> imageTensors(const RangeImage& image) {
   return {input, geometry};
 }
 
+void flattenRemission(torch::Tensor& input, const RangeImage& image, const ChannelNormalization& normalization) {
+  constexpr int kRemissionChannel = 4, kOccupancyChannel = 5;
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < image.pixelCount(); ++i)
+    if (image.pixel_point[i] >= 0) sum += image.remission[i], ++count;
+  if (count == 0) return;
+  const double value = (sum / static_cast<double>(count) - normalization.mean[kRemissionChannel]) /
+                       normalization.std[kRemissionChannel];
+  input.select(1, kRemissionChannel).copy_(input.select(1, kOccupancyChannel) * value);
+}
+
 }  // namespace pcl_smac::net

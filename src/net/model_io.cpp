@@ -69,6 +69,22 @@ void requirePositive(double value, const std::string& key, const std::string& so
 }
 }  // namespace
 
+std::string toString(ModelInfo::RemissionInput input) {
+  switch (input) {
+    case ModelInfo::RemissionInput::kPerPixel: return "per-pixel";
+    case ModelInfo::RemissionInput::kScanMean: return "scan-mean";
+    case ModelInfo::RemissionInput::kBoth: return "both";
+  }
+  throw Error("unknown RemissionInput");
+}
+
+ModelInfo::RemissionInput parseRemissionInput(const std::string& word) {
+  for (const auto input : {ModelInfo::RemissionInput::kPerPixel, ModelInfo::RemissionInput::kScanMean,
+                           ModelInfo::RemissionInput::kBoth})
+    if (word == toString(input)) return input;
+  throw Error("a remission input is 'per-pixel', 'scan-mean' or 'both', not '" + word + "'");
+}
+
 std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   const NetConfig& c = info.config;
   std::ostringstream h;
@@ -90,7 +106,8 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   h << "sma_cell_size " << info.sma.cell_size << "\n";
   h << "sma_kernel " << info.sma.kernel_size << "\n";
   h << "bfs_radius " << info.bfs_radius << "\n";
-  if (info.remission_input == ModelInfo::RemissionInput::kScanMean) h << "remission_input scan-mean\n";
+  if (info.remission_input != ModelInfo::RemissionInput::kPerPixel)
+    h << "remission_input " << toString(info.remission_input) << "\n";
   for (const auto& [k, v] : info.notes) {
     std::string clean = v;
     for (auto& ch : clean)
@@ -163,10 +180,11 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     info.bfs_radius = parseNumber<double>(kv, "bfs_radius", source);
     requirePositive(info.bfs_radius, "bfs_radius", source);
     if (const auto it = kv.find("remission_input"); it != kv.end()) {
-      if (it->second == "scan-mean")
-        info.remission_input = ModelInfo::RemissionInput::kScanMean;
-      else if (it->second != "per-pixel")
-        throw fileError(source, "header field 'remission_input' is 'per-pixel' or 'scan-mean', not '" + it->second + "'");
+      try {
+        info.remission_input = parseRemissionInput(it->second);
+      } catch (const Error& e) {
+        throw fileError(source, std::string("header field 'remission_input': ") + e.what());
+      }
     }
   } catch (const Error& e) {
     const std::string what = e.what();

@@ -18,21 +18,6 @@
 
 namespace pcl_smac::net {
 
-namespace {
-constexpr int kRemissionChannel = 4, kOccupancyChannel = 5;
-}  // namespace
-
-void NetBackend::flattenRemission(torch::Tensor& input, const RangeImage& image) const {
-  double sum = 0;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < image.pixelCount(); ++i)
-    if (image.pixel_point[i] >= 0) sum += image.remission[i], ++count;
-  if (count == 0) return;
-  const ChannelNormalization& n = model_.info.normalization;
-  const double value = (sum / static_cast<double>(count) - n.mean[kRemissionChannel]) / n.std[kRemissionChannel];
-  input.select(1, kRemissionChannel).copy_(input.select(1, kOccupancyChannel) * value);
-}
-
 NetBackend::NetBackend(LoadedModel model, std::string name, InferenceOptions options)
     : model_(std::move(model)), name_(std::move(name)), options_(options) {
   model_.net->eval();
@@ -97,12 +82,27 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   std::optional<torch::NoGradGuard> no_grad;
   if (options_.inference_mode) inference.emplace();
   else no_grad.emplace();
-  std::vector<torch::Tensor> inputs, geometries;
+  const ModelInfo::RemissionInput mode = model_.info.remission_input;
+  const bool both = mode == ModelInfo::RemissionInput::kBoth;
+  std::vector<torch::Tensor> inputs, flattened, geometries;
   for (const RangeImage* image : images) {
     auto [input, geometry] = imageTensors(*image);
-    if (model_.info.remission_input == ModelInfo::RemissionInput::kScanMean) flattenRemission(input, *image);
+    if (both) {
+      flattened.push_back(input.clone());
+      flattenRemission(flattened.back(), *image, model_.info.normalization);
+    } else if (mode == ModelInfo::RemissionInput::kScanMean) {
+      flattenRemission(input, *image, model_.info.normalization);
+    }
     inputs.push_back(input);
     geometries.push_back(geometry);
+  }
+  // Both inputs go through the network in one batch: the per-pixel images, then the same
+  // images with flattened remission.
+  if (both) {
+    inputs.insert(inputs.end(), flattened.begin(), flattened.end());
+    const std::vector<torch::Tensor> same_geometry = geometries;
+    geometries.insert(geometries.end(), same_geometry.begin(), same_geometry.end());
+    flattened.clear();
   }
   // NaN/Inf never reach the network: the projection skips such points, and any left in
   // the buffers are zeroed here.
@@ -110,10 +110,21 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   auto geometry = torch::nan_to_num(torch::cat(geometries, 0), 0.0, 0.0, 0.0);
   inputs.clear();
   geometries.clear();
-  const NetOutput net_out = model_.net->forward(input, geometry);
-  const auto sem = net_out.logits.argmax(1).to(torch::kInt).contiguous();
+  NetOutput net_out = model_.net->forward(input, geometry);
+  torch::Tensor probabilities;
+  if (both) {
+    // The two passes are averaged: class probabilities, offsets and SMA features.
+    const auto B = static_cast<int64_t>(images.size());
+    const auto mean = [B](const torch::Tensor& t) { return (t.narrow(0, 0, B) + t.narrow(0, B, B)) * 0.5; };
+    probabilities = mean(torch::softmax(net_out.logits, 1));
+    net_out.offsets = mean(net_out.offsets);
+    net_out.features = mean(net_out.features);
+  } else if (options_.confidence) {
+    probabilities = torch::softmax(net_out.logits, 1);
+  }
+  const auto sem = (both ? probabilities : net_out.logits).argmax(1).to(torch::kInt).contiguous();
   torch::Tensor conf;
-  if (options_.confidence) conf = torch::softmax(net_out.logits, 1).amax(1).to(torch::kFloat).contiguous();
+  if (options_.confidence) conf = probabilities.amax(1).to(torch::kFloat).contiguous();
   const auto off = net_out.offsets.permute({0, 2, 3, 1}).contiguous();
   const auto feat = net_out.features.permute({0, 2, 3, 1}).contiguous();
   const int* s = sem.data_ptr<int>();

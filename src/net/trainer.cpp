@@ -91,7 +91,10 @@ ModelInfo Trainer::modelInfo() const {
   info.normalization = projection_.normalization();
   info.sma = opt_.sma;
   info.bfs_radius = opt_.bfs_radius;
+  // A model that saw only flattened remission reads it flattened; one that saw both kinds
+  // of input runs on both and averages them.
   if (opt_.augment.remission_dropout >= 1.0) info.remission_input = ModelInfo::RemissionInput::kScanMean;
+  else if (opt_.augment.remission_dropout > 0.0) info.remission_input = ModelInfo::RemissionInput::kBoth;
   info.notes = opt_.notes;
   info.notes["step"] = std::to_string(step_);
   info.notes["seed"] = std::to_string(opt_.seed);

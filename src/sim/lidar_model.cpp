@@ -263,6 +263,10 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
         const float u_depth = static_cast<float>(mix64(rnd.h[2] ^ 0xDE9711ull) & 0xFFFFu) * (1.0f / 65536.0f);
         range -= tag.depth_scatter * std::log(1.0f - u_depth);
       }
+      if (tag.height_scatter > 0.0f) {
+        const float u_height = static_cast<float>(mix64(rnd.h[2] ^ 0x6A55E3ull) & 0xFFFFu) * (1.0f / 65536.0f);
+        range -= tag.height_scatter * std::log(1.0f - u_height) / std::max(cos_inc, 0.1f);
+      }
       if (range < min_range || range > max_range) continue;
       // The surface's per-return noise; on stuff also the scene's slow field over the
       // surface, evaluated where the ray hit it.

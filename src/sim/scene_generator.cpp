@@ -89,6 +89,7 @@ void SceneParams::validate() const {
   check(road_crossfall >= 0.0 && road_crossfall <= 0.08, "road_crossfall must be in [0, 0.08]");
   check(curb_height_min >= 0.0 && curb_height_min <= 0.16, "curb_height_min must be in [0, 0.16]");
   check(foliage_depth_scatter >= 0.0 && foliage_depth_scatter <= 1.0, "foliage_depth_scatter must be in [0, 1] metres");
+  check(grass_height_scatter >= 0.0 && grass_height_scatter <= 0.2, "grass_height_scatter must be in [0, 0.2] metres");
   check(stuff_remission_texture >= 0.0 && stuff_remission_texture <= 1.0, "stuff_remission_texture must be in [0, 1]");
   check(stuff_remission_texture_scale >= 0.1 && stuff_remission_texture_scale <= 100.0,
         "stuff_remission_texture_scale must be in [0.1, 100] metres");

@@ -48,6 +48,7 @@ std::uint32_t ScenePart::foliage(float albedo, float no_return, float transmissi
 std::uint32_t ScenePart::grass(float albedo) {
   SurfaceTag t = stuffTag(kTerrain, albedo, 0.0f, 0.0f);
   t.speckle = static_cast<float>(p_.grass_remission_speckle);
+  t.height_scatter = static_cast<float>(p_.grass_height_scatter);
   return m_.addTag(t);
 }
 

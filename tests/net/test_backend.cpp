@@ -185,3 +185,47 @@ TEST(NetBackend, ScanMeanRemissionModelReadsShapeAlone) {
   // The flattened per-pixel model on the flat scan is the shape-alone model on either.
   EXPECT_EQ(per_pixel->predict(flat_image).semantic, a.semantic);
 }
+
+// A model that reads both inputs runs the network on the per-pixel and on the scan-mean
+// remission and averages the two: its offsets and features are the mean of what the same
+// weights give in each mode alone, and where the two modes agree on a pixel's class, so
+// does the average.
+TEST(NetBackend, BothRemissionInputsAverageThePerPixelAndScanMeanPasses) {
+  Cloud cloud = ringCloud(800, 4);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 0.6f);
+  for (auto& p : cloud) p.intensity = u(rng);
+  const auto backend = [](ModelInfo::RemissionInput mode) {
+    LoadedModel m;
+    m.info.config.base_width = 4;
+    m.info.config.num_classes = ClassConfig::loadDefault().numClasses();
+    m.info.sensor.height = 16;
+    m.info.sensor.width = 128;
+    m.info.remission_input = mode;
+    torch::manual_seed(5);
+    m.net = SmacNet(m.info.config);
+    return std::make_unique<NetBackend>(std::move(m), toString(mode));
+  };
+  auto per_pixel = backend(ModelInfo::RemissionInput::kPerPixel);
+  auto scan_mean = backend(ModelInfo::RemissionInput::kScanMean);
+  auto both = backend(ModelInfo::RemissionInput::kBoth);
+  const RangeImage image = RangeProjection(per_pixel->sensor()).project(cloud);
+  const PixelPrediction a = per_pixel->predict(image), b = scan_mean->predict(image), c = both->predict(image);
+  ASSERT_NE(a.features, b.features);
+  ASSERT_EQ(c.features.size(), a.features.size());
+  for (std::size_t i = 0; i < c.features.size(); ++i)
+    ASSERT_NEAR(c.features[i], 0.5f * (a.features[i] + b.features[i]), 1e-5f) << i;
+  for (std::size_t i = 0; i < c.offset_xy.size(); ++i)
+    ASSERT_NEAR(c.offset_xy[i], 0.5f * (a.offset_xy[i] + b.offset_xy[i]), 1e-5f) << i;
+  std::size_t agreed = 0;
+  for (std::size_t i = 0; i < c.semantic.size(); ++i)
+    if (image.pixel_point[i] >= 0 && a.semantic[i] == b.semantic[i]) {
+      EXPECT_EQ(c.semantic[i], a.semantic[i]) << i;
+      ++agreed;
+    }
+  EXPECT_GT(agreed, 100u);
+  // Two images in one batch give what each gives alone.
+  const auto pair = both->predictBatch({&image, &image});
+  for (const PixelPrediction& p : pair)
+    for (std::size_t i = 0; i < c.features.size(); ++i) ASSERT_NEAR(p.features[i], c.features[i], 1e-5f) << i;
+}

@@ -334,7 +334,7 @@ TEST(NetBackendBatch, MemoryEstimateIsMeasuredAndLinear) {
 }
 
 // The remission input: absent from the header for a per-pixel model (files as before),
-// "scan-mean" round-trips, and any other value is refused naming the file.
+// "scan-mean" and "both" round-trip, and any other value is refused naming the file.
 TEST(ModelIo, RemissionInputRoundTripsAndBadValuesAreRefused) {
   ModelInfo info = tinyInfo();
   SmacNet net(info.config);
@@ -348,6 +348,10 @@ TEST(ModelIo, RemissionInputRoundTripsAndBadValuesAreRefused) {
   std::string explicit_per_pixel = scan_mean;
   explicit_per_pixel.replace(explicit_per_pixel.find("scan-mean"), 9, "per-pixel");
   EXPECT_EQ(parseModel(explicit_per_pixel, "c.smac").info.remission_input, ModelInfo::RemissionInput::kPerPixel);
+  info.remission_input = ModelInfo::RemissionInput::kBoth;
+  const std::string both = serializeModel(net, info);
+  EXPECT_NE(both.find("remission_input both\n"), std::string::npos);
+  EXPECT_EQ(parseModel(both, "e.smac").info.remission_input, ModelInfo::RemissionInput::kBoth);
   std::string bad = scan_mean;
   bad.replace(bad.find("scan-mean"), 9, "scan-max!");
   expectErrorContaining([&] { parseModel(bad, "d.smac"); }, "d.smac", "remission_input");

@@ -385,3 +385,19 @@ TEST(TrainingData, RemissionDropoutFlattensTheRemissionOfAScan) {
     ASSERT_EQ(drawn.cloud.points[i].intensity, scan.cloud.points[i].intensity);
   }
 }
+
+// The model file says how the remission was seen in training: per-pixel without dropout,
+// the scan's mean with dropout 1, both (two passes averaged) in between.
+TEST(Training, ModelInfoRecordsTheRemissionInputOfTheDropout) {
+  const LabeledScan scan = sampleScan();
+  const auto input = [&](double dropout) {
+    TrainOptions o = tinyOptions(freshDir("remission_input"));
+    o.augment.remission_dropout = dropout;
+    const Trainer trainer(o, ClassConfig::loadDefault(), [&](std::uint64_t) { return scan; }, {});
+    std::filesystem::remove_all(o.out_dir);
+    return trainer.modelInfo().remission_input;
+  };
+  EXPECT_EQ(input(0.0), ModelInfo::RemissionInput::kPerPixel);
+  EXPECT_EQ(input(0.5), ModelInfo::RemissionInput::kBoth);
+  EXPECT_EQ(input(1.0), ModelInfo::RemissionInput::kScanMean);
+}

@@ -1,6 +1,7 @@
 // Runs the built smac_model_info on the shipped model: the description names the sensor it
 // was trained on; a copy restamped with a sensor of the same image carries that sensor, and
-// a sensor of another image width is refused without writing anything.
+// a sensor of another image width is refused without writing anything; a copy with another
+// remission input says so, and an unknown remission input is refused.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -52,4 +53,28 @@ TEST(SmacModelInfo, DescribesTheShippedModelAndRestampsItsSensor) {
   EXPECT_NE(other.exit_code, 0) << other.output;
   EXPECT_TRUE(contains(other.output, "width " + std::to_string(width / 2))) << other.output;
   EXPECT_FALSE(fs::exists(refused));
+}
+
+TEST(SmacModelInfo, SetsTheRemissionInputOfACopyAndRefusesUnknownOnes) {
+  if (!fs::exists(pcl_smac_test::toolPath("smac_model_info"))) GTEST_SKIP() << "smac_model_info is not built";
+  const auto info = runTool("smac_model_info", {kModel});
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_TRUE(contains(info.output, "remission input: per-pixel")) << info.output;
+
+  const ScratchDir dir;
+  const std::string copy = dir.file("both.smac");
+  const auto set = runTool("smac_model_info", {kModel, "--remission-input", "both", "--out", copy});
+  ASSERT_EQ(set.exit_code, 0) << set.output;
+  const auto after = runTool("smac_model_info", {copy});
+  ASSERT_EQ(after.exit_code, 0) << after.output;
+  EXPECT_TRUE(contains(after.output, "remission input: both")) << after.output;
+  EXPECT_TRUE(contains(after.output, "remission_input_set: both (was per-pixel)")) << after.output;
+
+  const std::string refused = dir.file("bad.smac");
+  const auto bad = runTool("smac_model_info", {kModel, "--remission-input", "brightest", "--out", refused});
+  EXPECT_NE(bad.exit_code, 0) << bad.output;
+  EXPECT_TRUE(contains(bad.output, "brightest")) << bad.output;
+  EXPECT_FALSE(fs::exists(refused));
+  const auto alone = runTool("smac_model_info", {kModel, "--remission-input", "both"});
+  EXPECT_NE(alone.exit_code, 0) << alone.output;
 }

@@ -20,4 +20,9 @@ std::vector<float> geometryChannels(const RangeImage& image);
 /// Input and geometry tensors (1 x C x H x W, channels_last) of a range image.
 std::pair<torch::Tensor, torch::Tensor> imageTensors(const RangeImage& image);
 
+/// What a model that reads shape alone sees: every occupied pixel's remission channel of
+/// `input` (imageTensors' input of `image`) becomes the mean remission of `image`'s occupied
+/// pixels, normalised by `normalization`. An image with no point is left as it is.
+void flattenRemission(torch::Tensor& input, const RangeImage& image, const ChannelNormalization& normalization);
+
 }  // namespace pcl_smac::net

@@ -31,13 +31,20 @@ struct ModelInfo {
   ChannelNormalization normalization;
   SmaParams sma;
   double bfs_radius = 0.75;              ///< BFS radius r on SMA's output, metres
-  /// What the network's remission channel carries: the remission of each pixel, or (a model
+  /// What the network's remission channel carries: the remission of each pixel; or (a model
   /// trained with `--remission-dropout 1`, which reads shape alone) every occupied pixel the
-  /// image's mean remission. Written to the header only when it is the latter.
-  enum class RemissionInput { kPerPixel, kScanMean };
+  /// image's mean remission; or both: the network runs on each of the two inputs and their
+  /// outputs are averaged (for a model trained with a dropout between 0 and 1, which knows
+  /// both). Written to the header only when it is not per-pixel.
+  enum class RemissionInput { kPerPixel, kScanMean, kBoth };
   RemissionInput remission_input = RemissionInput::kPerPixel;
   std::map<std::string, std::string> notes;  ///< provenance (command, seed, commit, step...)
 };
+
+/// The header spelling of a RemissionInput ("per-pixel", "scan-mean", "both"), and back;
+/// parseRemissionInput throws pcl_smac::Error for any other word.
+std::string toString(ModelInfo::RemissionInput input);
+ModelInfo::RemissionInput parseRemissionInput(const std::string& word);
 
 /// A model in memory: the network (eval mode) and its description.
 struct LoadedModel {

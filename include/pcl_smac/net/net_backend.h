@@ -60,11 +60,6 @@ class NetBackend : public SemanticBackend {
   SmacNet& network() { return model_.net; }
 
  private:
-  /// For a model that reads shape alone (ModelInfo::RemissionInput::kScanMean): every
-  /// occupied pixel's remission channel of `input` (1 x 6 x H x W) becomes the normalised mean
-  /// remission of `image`'s occupied pixels.
-  void flattenRemission(torch::Tensor& input, const RangeImage& image) const;
-
   LoadedModel model_;
   std::string name_;
   InferenceOptions options_;

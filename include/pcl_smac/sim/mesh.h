@@ -27,6 +27,10 @@ struct SurfaceTag {
   /// Mean depth (metres, exponentially distributed) behind the surface at which a return comes
   /// back: the beam's footprint meets leaves at many depths inside a crown or hedge.
   float depth_scatter = 0.0f;
+  /// Mean depth (metres, exponentially distributed) below the surface, along its normal, at
+  /// which a return comes back: grass blades stand above the soil, so a ray meets them at some
+  /// height and its range grows by that depth over the incidence cosine (at most 20 times it).
+  float height_scatter = 0.0f;
   /// Relative standard deviation of the remission noise of each return from the surface.
   float speckle = 0.15f;
 };

@@ -60,6 +60,12 @@ struct SceneParams {
   /// returns come back (SurfaceTag::depth_scatter): real foliage is rougher than a blob's
   /// surface. Per-ray draws, so 0 gives the same scan without it.
   double foliage_depth_scatter = 0.1;
+  /// Mean depth in metres (exponentially distributed, along the surface normal) below a grass
+  /// surface (terrain, verges) at which its returns come back (SurfaceTag::height_scatter):
+  /// real terrain is rougher than the smooth height field, where the simulated terrain is as
+  /// smooth as a sidewalk. Per-ray draws, so 0 (the default: see docs/simulator.md, "Measured:
+  /// grass roughness") gives the same scan without it.
+  double grass_height_scatter = 0.0;
   /// Strength (relative standard deviation) of the slow reflectivity variation over stuff
   /// surfaces (ground, facades, vegetation, poles): a smooth random field over world space
   /// with lattice spacing `stuff_remission_texture_scale`, fixed per scene, so that
