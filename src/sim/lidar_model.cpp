@@ -265,7 +265,7 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
       }
       if (tag.height_scatter > 0.0f) {
         const float u_height = static_cast<float>(mix64(rnd.h[2] ^ 0x6A55E3ull) & 0xFFFFu) * (1.0f / 65536.0f);
-        range -= tag.height_scatter * std::log(1.0f - u_height) / std::max(cos_inc, 0.1f);
+        range -= tag.height_scatter * std::log(1.0f - u_height) / std::max(cos_inc, 0.05f);
       }
       if (range < min_range || range > max_range) continue;
       // The surface's per-return noise; on stuff also the scene's slow field over the

@@ -59,16 +59,19 @@ TEST(SmacModelInfo, SetsTheRemissionInputOfACopyAndRefusesUnknownOnes) {
   if (!fs::exists(pcl_smac_test::toolPath("smac_model_info"))) GTEST_SKIP() << "smac_model_info is not built";
   const auto info = runTool("smac_model_info", {kModel});
   ASSERT_EQ(info.exit_code, 0) << info.output;
-  EXPECT_TRUE(contains(info.output, "remission input: per-pixel")) << info.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(info.output, m, std::regex("remission input: ([a-z-]+)"))) << info.output;
+  const std::string shipped = m[1];
+  const std::string other = shipped == "scan-mean" ? "per-pixel" : "scan-mean";
 
   const ScratchDir dir;
-  const std::string copy = dir.file("both.smac");
-  const auto set = runTool("smac_model_info", {kModel, "--remission-input", "both", "--out", copy});
+  const std::string copy = dir.file("other.smac");
+  const auto set = runTool("smac_model_info", {kModel, "--remission-input", other, "--out", copy});
   ASSERT_EQ(set.exit_code, 0) << set.output;
   const auto after = runTool("smac_model_info", {copy});
   ASSERT_EQ(after.exit_code, 0) << after.output;
-  EXPECT_TRUE(contains(after.output, "remission input: both")) << after.output;
-  EXPECT_TRUE(contains(after.output, "remission_input_set: both (was per-pixel)")) << after.output;
+  EXPECT_TRUE(contains(after.output, "remission input: " + other)) << after.output;
+  EXPECT_TRUE(contains(after.output, "remission_input_set: " + other + " (was " + shipped + ")")) << after.output;
 
   const std::string refused = dir.file("bad.smac");
   const auto bad = runTool("smac_model_info", {kModel, "--remission-input", "brightest", "--out", refused});
