@@ -12,6 +12,7 @@
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
 #include "pcl_smac/net/net_backend.h"
 #include "test_support.h"
+#include "tiny_model.h"
 
 using namespace pcl_smac;
 using namespace pcl_smac::net;
@@ -19,14 +20,7 @@ using namespace pcl_smac::net;
 namespace {
 // A tiny random model on a coarse 16 x 128 HDL-64E-like image (inference stays fast).
 std::shared_ptr<NetBackend> tinyBackend() {
-  LoadedModel m;
-  m.info.config.base_width = 4;
-  m.info.config.num_classes = ClassConfig::loadDefault().numClasses();
-  m.info.sensor.height = 16;
-  m.info.sensor.width = 128;
-  torch::manual_seed(3);
-  m.net = SmacNet(m.info.config);
-  auto backend = std::make_shared<NetBackend>(std::move(m), "tiny");
+  auto backend = std::make_shared<NetBackend>(pcl_smac_test::tinyModel(), "tiny");
   backend->setNumberOfThreads(2);
   return backend;
 }
@@ -169,15 +163,7 @@ TEST(NetBackend, ScanMeanRemissionModelReadsShapeAlone) {
 
   EXPECT_NE(per_pixel->predict(spread_image).features, per_pixel->predict(flat_image).features);
 
-  LoadedModel m;
-  m.info.config.base_width = 4;
-  m.info.config.num_classes = ClassConfig::loadDefault().numClasses();
-  m.info.sensor.height = 16;
-  m.info.sensor.width = 128;
-  m.info.remission_input = ModelInfo::RemissionInput::kScanMean;
-  torch::manual_seed(3);
-  m.net = SmacNet(m.info.config);
-  NetBackend shape_alone(std::move(m), "shape alone");
+  NetBackend shape_alone(pcl_smac_test::tinyModel(ModelInfo::RemissionInput::kScanMean, 3), "shape alone");
   const PixelPrediction a = shape_alone.predict(spread_image), b = shape_alone.predict(flat_image);
   ASSERT_EQ(a.features.size(), b.features.size());
   for (std::size_t i = 0; i < a.features.size(); ++i) ASSERT_NEAR(a.features[i], b.features[i], 1e-5f) << i;
@@ -196,15 +182,7 @@ TEST(NetBackend, BothRemissionInputsAverageThePerPixelAndScanMeanPasses) {
   std::uniform_real_distribution<float> u(0.0f, 0.6f);
   for (auto& p : cloud) p.intensity = u(rng);
   const auto backend = [](ModelInfo::RemissionInput mode) {
-    LoadedModel m;
-    m.info.config.base_width = 4;
-    m.info.config.num_classes = ClassConfig::loadDefault().numClasses();
-    m.info.sensor.height = 16;
-    m.info.sensor.width = 128;
-    m.info.remission_input = mode;
-    torch::manual_seed(5);
-    m.net = SmacNet(m.info.config);
-    return std::make_unique<NetBackend>(std::move(m), toString(mode));
+    return std::make_unique<NetBackend>(pcl_smac_test::tinyModel(mode, 5), toString(mode));
   };
   auto per_pixel = backend(ModelInfo::RemissionInput::kPerPixel);
   auto scan_mean = backend(ModelInfo::RemissionInput::kScanMean);

@@ -11,6 +11,7 @@
 #include "pcl_smac/net/batchnorm_adaptation.h"
 #include "pcl_smac/net/image_tensors.h"
 #include "test_support.h"
+#include "tiny_model.h"
 
 using namespace pcl_smac;
 using namespace pcl_smac::net;
@@ -18,14 +19,7 @@ using namespace pcl_smac::net;
 namespace {
 
 LoadedModel tinyModel(ModelInfo::RemissionInput input) {
-  LoadedModel m;
-  m.info.config.base_width = 4;
-  m.info.config.num_classes = ClassConfig::loadDefault().numClasses();
-  m.info.sensor.height = 16;
-  m.info.sensor.width = 128;
-  m.info.remission_input = input;
-  torch::manual_seed(7);
-  m.net = SmacNet(m.info.config);
+  LoadedModel m = pcl_smac_test::tinyModel(input, 7);
   m.net->eval();
   return m;
 }
