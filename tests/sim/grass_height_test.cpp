@@ -4,6 +4,7 @@
 
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/sim/simulator.h"
+#include "ray_scatter_support.h"
 #include "test_support.h"
 
 namespace pcl_smac::sim {
@@ -15,25 +16,12 @@ TEST(GrassHeightScatter, TerrainReturnsComeFromBelowTheSurfaceAndNothingElseMove
   with.scene.grass_height_scatter = 0.05;
   std::size_t terrain = 0, moved = 0;
   double drop = 0.0;
-  for (std::uint64_t seed = 3; seed <= 4; ++seed) {
-    const SimulatedScan a = Simulator(with).scan(seed), b = Simulator(without).scan(seed);
-    ASSERT_EQ(a.labels, b.labels) << seed;  // the same rays return, from the same surfaces
-    ASSERT_EQ(a.cloud.size(), b.cloud.size()) << seed;
-    for (std::size_t i = 0; i < a.cloud.size(); ++i) {
-      const Eigen::Vector3f p = a.cloud[i].getVector3fMap(), q = b.cloud[i].getVector3fMap();
-      if (semanticOf(a.labels[i]) != 72) {
-        ASSERT_EQ(p, q) << seed << " point " << i;
-        continue;
-      }
-      // Along the same ray, farther out.
-      EXPECT_NEAR(p.normalized().dot(q.normalized()), 1.0f, 1e-5f);
-      EXPECT_GE(p.norm(), q.norm() - 1e-4f);
-      moved += p.norm() > q.norm() + 1e-3f;
-      // Near the sensor, on gently sloping ground, the drop below the surface is the depth.
-      if (q.head<2>().norm() < 12.0f) drop += q.z() - p.z();
-      terrain += q.head<2>().norm() < 12.0f;
-    }
-  }
+  expectOnlyClassMovesOutward(with, without, 72, [&](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
+    moved += p.norm() > q.norm() + 1e-3f;
+    // Near the sensor, on gently sloping ground, the drop below the surface is the depth.
+    if (q.head<2>().norm() < 12.0f) drop += q.z() - p.z();
+    terrain += q.head<2>().norm() < 12.0f;
+  });
   ASSERT_GT(terrain, 500u);
   EXPECT_GT(moved, terrain / 2);
   EXPECT_NEAR(drop / static_cast<double>(terrain), 0.05, 0.02);
