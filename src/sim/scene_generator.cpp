@@ -90,6 +90,8 @@ void SceneParams::validate() const {
   check(curb_height_min >= 0.0 && curb_height_min <= 0.16, "curb_height_min must be in [0, 0.16]");
   check(foliage_depth_scatter >= 0.0 && foliage_depth_scatter <= 1.0, "foliage_depth_scatter must be in [0, 1] metres");
   check(grass_height_scatter >= 0.0 && grass_height_scatter <= 0.2, "grass_height_scatter must be in [0, 0.2] metres");
+  check(grass_bump_height >= 0.0 && grass_bump_height <= 0.2, "grass_bump_height must be in [0, 0.2] metres");
+  check(grass_bump_scale >= 0.05 && grass_bump_scale <= 10.0, "grass_bump_scale must be in [0.05, 10] metres");
   check(stuff_remission_texture >= 0.0 && stuff_remission_texture <= 1.0, "stuff_remission_texture must be in [0, 1]");
   check(stuff_remission_texture_scale >= 0.1 && stuff_remission_texture_scale <= 100.0,
         "stuff_remission_texture_scale must be in [0.1, 100] metres");
@@ -154,6 +156,8 @@ Scene generateScene(const SceneParams& params, std::uint64_t seed, double ego_sp
   scene.stuff_texture = static_cast<float>(params.stuff_remission_texture);
   scene.stuff_texture_scale = static_cast<float>(params.stuff_remission_texture_scale);
   scene.texture_seed = mix64(seed ^ 0x7E47A5EDull);
+  scene.bump_scale = static_cast<float>(params.grass_bump_scale);
+  scene.bump_seed = mix64(seed ^ 0xB0B5F1E1Dull);
   return scene;
 }
 

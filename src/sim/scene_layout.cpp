@@ -49,6 +49,7 @@ std::uint32_t ScenePart::grass(float albedo) {
   SurfaceTag t = stuffTag(kTerrain, albedo, 0.0f, 0.0f);
   t.speckle = static_cast<float>(p_.grass_remission_speckle);
   t.height_scatter = static_cast<float>(p_.grass_height_scatter);
+  t.bump_height = static_cast<float>(p_.grass_bump_height);
   return m_.addTag(t);
 }
 

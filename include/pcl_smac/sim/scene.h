@@ -66,6 +66,12 @@ struct SceneParams {
   /// smooth as a sidewalk. Per-ray draws, so 0 (the default: see docs/simulator.md, "Measured:
   /// grass roughness") gives the same scan without it.
   double grass_height_scatter = 0.0;
+  /// Standard deviation in metres of a smooth height field over grass surfaces (terrain,
+  /// verges; SurfaceTag::bump_height), with lattice spacing `grass_bump_scale`, fixed per
+  /// scene: real terrain is bumpy at the scale of a few neighbouring returns, where the
+  /// simulated height field is as smooth as a sidewalk. 0 gives the same scan without it.
+  double grass_bump_height = 0.05;
+  double grass_bump_scale = 1.0;  ///< Metres between the bump field's lattice nodes.
   /// Strength (relative standard deviation) of the slow reflectivity variation over stuff
   /// surfaces (ground, facades, vegetation, poles): a smooth random field over world space
   /// with lattice spacing `stuff_remission_texture_scale`, fixed per scene, so that
@@ -125,6 +131,9 @@ struct Scene {
   float stuff_texture = 0.0f;
   float stuff_texture_scale = 2.0f;
   std::uint64_t texture_seed = 0;
+  /// Lattice spacing and seed of the height field of bumpy surfaces (SurfaceTag::bump_height).
+  float bump_scale = 0.5f;
+  std::uint64_t bump_seed = 0;
   /// Ground pose of the ego at time t (on its lane's surface): x forward along the lane.
   Eigen::Affine3f egoPoseAt(double t) const;
 };
