@@ -84,11 +84,11 @@ segment() {  # name title input [smac_segment options...]
 }
 
 kitti="$shared/semantickitti/sequences/00"
-segment kitti_00_000000 "Real KITTI frame (SemanticKITTI sequence 00, frame 0) against its ground truth (the shipped model was fine-tuned on the labelled frames of both drives, this one among them: the next two figures show models that never saw this drive's labels)" \
+segment kitti_00_000000 "Real KITTI frame (SemanticKITTI sequence 00, frame 0) against its ground truth (the shipped model is the simulator-only one: it never saw a real label)" \
   "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
 # What a user with a few labelled scans of their own gets on a drive they did not label: the
-# shipped model's recipe, fine-tuned on the other drive only (segnet4d), so this frame's drive is
-# still unseen; and the simulator-only model, which never saw a real label (docs/model_card.md).
+# shipped model fine-tuned with the few-shot recipe on the other drive only (segnet4d), so this
+# frame's drive is still unseen (docs/model_card.md).
 other_model() {  # file name title
   local file="$1" name="$2" title="$3"
   [ -f "$file" ] || return 0
@@ -97,10 +97,8 @@ other_model() {  # file name title
   segment "$name" "$title" "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
   model_args=("${saved[@]}")
 }
-other_model data/runs/ft21_d/final_ema.smac kitti_00_000000_cross_drive \
-  "The same frame, with the shipped model's recipe fine-tuned on the other drive only (segnet4d, run ft21_d): a drive the model never saw labelled"
-other_model data/models/sim_only.smac kitti_00_000000_sim_only \
-  "The same frame, with the simulator-only model (data/models/sim_only.smac, run f12: no real label)"
+other_model data/runs/ft23_d/final_ema.smac kitti_00_000000_cross_drive \
+  "The same frame, with the shipped model fine-tuned on the other drive only (segnet4d, run ft23_d): a drive the model never saw labelled"
 segment ouster128_000000 "Ouster OS1-128 scan (no labels; without outlines, the instances are too many to read)" \
   "$shared/ouster128/000000.pcd" --sensor os1-128
 "$build/tools/smac_simulate" --out "$work/sim" --sequences 00 --scans 1 --seed 19 --sensor hdl64 > /dev/null
