@@ -267,10 +267,10 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
         const float u_height = static_cast<float>(mix64(rnd.h[2] ^ 0x6A55E3ull) & 0xFFFFu) * (1.0f / 65536.0f);
         range -= tag.height_scatter * std::log(1.0f - u_height) / std::max(cos_inc, 0.05f);
       }
-      if (tag.bump_height > 0.0f) {  // a height field over the ground plane: neighbours share it
+      if (tag.bump_height > 0.0f) {  // a smooth field along the normal: neighbours share it
         Eigen::Vector3f at = rays[k].origin + rays[k].direction * hit.distance;
-        at.z() = 0.0f;
-        range -= tag.bump_height * detail::remissionTexture(at, scene.bump_scale, scene.bump_seed) /
+        if (std::abs(hit.normal.z()) > 0.7f) at.z() = 0.0f;  // ground: a height field over the plane
+        range -= tag.bump_height * detail::remissionTexture(at, tag.bump_scale, scene.bump_seed) /
                  std::max(cos_inc, 0.05f);
       }
       if (range < min_range || range > max_range) continue;

@@ -92,6 +92,8 @@ void SceneParams::validate() const {
   check(grass_height_scatter >= 0.0 && grass_height_scatter <= 0.2, "grass_height_scatter must be in [0, 0.2] metres");
   check(grass_bump_height >= 0.0 && grass_bump_height <= 0.2, "grass_bump_height must be in [0, 0.2] metres");
   check(grass_bump_scale >= 0.05 && grass_bump_scale <= 10.0, "grass_bump_scale must be in [0.05, 10] metres");
+  check(facade_bump_height >= 0.0 && facade_bump_height <= 0.2, "facade_bump_height must be in [0, 0.2] metres");
+  check(facade_bump_scale >= 0.05 && facade_bump_scale <= 10.0, "facade_bump_scale must be in [0.05, 10] metres");
   check(stuff_remission_texture >= 0.0 && stuff_remission_texture <= 1.0, "stuff_remission_texture must be in [0, 1]");
   check(stuff_remission_texture_scale >= 0.1 && stuff_remission_texture_scale <= 100.0,
         "stuff_remission_texture_scale must be in [0.1, 100] metres");
@@ -152,11 +154,17 @@ Scene generateScene(const SceneParams& params, std::uint64_t seed, double ego_sp
     if (t.instance != 0) t.speckle = static_cast<float>(params.thingSpeckle(t.semantic));
   };
   scene.static_mesh.editTags(speckle_things);
+  if (params.facade_bump_height > 0.0)
+    scene.static_mesh.editTags([&params](SurfaceTag& t) {
+      if (t.instance == 0 && t.semantic == detail::kBuilding) {
+        t.bump_height = static_cast<float>(params.facade_bump_height);
+        t.bump_scale = static_cast<float>(params.facade_bump_scale);
+      }
+    });
   for (MovingThing& thing : scene.moving) thing.mesh.editTags(speckle_things);
   scene.stuff_texture = static_cast<float>(params.stuff_remission_texture);
   scene.stuff_texture_scale = static_cast<float>(params.stuff_remission_texture_scale);
   scene.texture_seed = mix64(seed ^ 0x7E47A5EDull);
-  scene.bump_scale = static_cast<float>(params.grass_bump_scale);
   scene.bump_seed = mix64(seed ^ 0xB0B5F1E1Dull);
   return scene;
 }

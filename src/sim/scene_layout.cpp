@@ -50,6 +50,7 @@ std::uint32_t ScenePart::grass(float albedo) {
   t.speckle = static_cast<float>(p_.grass_remission_speckle);
   t.height_scatter = static_cast<float>(p_.grass_height_scatter);
   t.bump_height = static_cast<float>(p_.grass_bump_height);
+  t.bump_scale = static_cast<float>(p_.grass_bump_scale);
   return m_.addTag(t);
 }
 

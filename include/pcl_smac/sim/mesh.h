@@ -31,11 +31,14 @@ struct SurfaceTag {
   /// which a return comes back: grass blades stand above the soil, so a ray meets them at some
   /// height and its range grows by that depth over the incidence cosine (at most 20 times it).
   float height_scatter = 0.0f;
-  /// Standard deviation (metres) of a smooth height field over the surface (Scene::bump_scale,
-  /// Scene::bump_seed): a return comes back from the surface raised or lowered by the field
-  /// where the ray met it, its range changed by that height over the incidence cosine (at most
-  /// 20 times it). Neighbouring returns see the same bumps, as on real grass and soil.
+  /// Standard deviation (metres) of a smooth field of bumps over the surface, with lattice
+  /// spacing `bump_scale` (seed Scene::bump_seed): a return comes back from the surface moved
+  /// along its normal by the field where the ray met it (over the ground plane where the
+  /// surface faces up, over space elsewhere), its range changed by that offset over the
+  /// incidence cosine (at most 20 times it). Neighbouring returns see the same bumps, as on
+  /// real grass, soil and facades.
   float bump_height = 0.0f;
+  float bump_scale = 1.0f;
   /// Relative standard deviation of the remission noise of each return from the surface.
   float speckle = 0.15f;
 };

@@ -72,6 +72,11 @@ struct SceneParams {
   /// simulated height field is as smooth as a sidewalk. 0 gives the same scan without it.
   double grass_bump_height = 0.05;
   double grass_bump_scale = 1.0;  ///< Metres between the bump field's lattice nodes.
+  /// The same over the walls of buildings (50), along their normals: real facades are rough
+  /// at the scale of a few returns (joints, reveals, render), where the simulated walls are
+  /// planes. 0 gives the same scan without it.
+  double facade_bump_height = 0.05;
+  double facade_bump_scale = 0.3;  ///< Metres between the facade field's lattice nodes.
   /// Strength (relative standard deviation) of the slow reflectivity variation over stuff
   /// surfaces (ground, facades, vegetation, poles): a smooth random field over world space
   /// with lattice spacing `stuff_remission_texture_scale`, fixed per scene, so that
@@ -131,8 +136,7 @@ struct Scene {
   float stuff_texture = 0.0f;
   float stuff_texture_scale = 2.0f;
   std::uint64_t texture_seed = 0;
-  /// Lattice spacing and seed of the height field of bumpy surfaces (SurfaceTag::bump_height).
-  float bump_scale = 0.5f;
+  /// Seed of the bump field of bumpy surfaces (SurfaceTag::bump_height).
   std::uint64_t bump_seed = 0;
   /// Ground pose of the ego at time t (on its lane's surface): x forward along the lane.
   Eigen::Affine3f egoPoseAt(double t) const;
