@@ -62,9 +62,17 @@ double correlation(const std::vector<std::pair<float, float>>& pairs) {
   return cov / std::sqrt((saa / n - sa / n * sa / n) * (sbb / n - sb / n * sb / n));
 }
 
+using MoveValue = std::function<float(const Move&)>;
+
+double rms(const std::vector<Move>& moves, const MoveValue& value) {
+  double sum2 = 0.0;
+  for (const Move& m : moves) sum2 += static_cast<double>(value(m)) * value(m);
+  return moves.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(moves.size()));
+}
+
 // `value` of moves within a cell of `cell` metres alike (correlation > 0.8), of moves more
 // than 5 m apart not (|correlation| < 0.3); both ways (at least a fifth each way).
-void expectSmoothBothWays(const std::vector<Move>& moves, float cell, const std::function<float(const Move&)>& value) {
+void expectSmoothBothWays(const std::vector<Move>& moves, float cell, const MoveValue& value) {
   ASSERT_GT(moves.size(), 500u);
   std::size_t up = 0, down = 0;
   for (const Move& m : moves) up += value(m) > 1e-3f, down += value(m) < -1e-3f;
@@ -94,11 +102,10 @@ TEST(BumpFields, TerrainMovesUpAndDownByASmoothHeightField) {
     p.grass_bump_height = 0.05;
     p.grass_bump_scale = 1.0;
   });
-  double sum2 = 0.0;
-  for (const Move& m : lifts) sum2 += m.dz * m.dz;
+  const MoveValue dz = [](const Move& m) { return m.dz; };
   // On gently sloping ground near the sensor the height change is the field's value.
-  EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(lifts.size())), 0.05, 0.025);
-  expectSmoothBothWays(lifts, 0.2f, [](const Move& m) { return m.dz; });
+  EXPECT_NEAR(rms(lifts, dz), 0.05, 0.025);
+  expectSmoothBothWays(lifts, 0.2f, dz);
 }
 
 TEST(BumpFields, FacadesMoveInAndOutByASmoothField) {
@@ -106,11 +113,10 @@ TEST(BumpFields, FacadesMoveInAndOutByASmoothField) {
     p.facade_bump_height = 0.03;
     p.facade_bump_scale = 0.5;
   });
+  const MoveValue along = [](const Move& m) { return m.along; };
   // Along the ray, the offset over the incidence cosine: at least the field's own size.
-  double sum2 = 0.0;
-  for (const Move& m : moves) sum2 += m.along * m.along;
-  EXPECT_GT(std::sqrt(sum2 / static_cast<double>(moves.size())), 0.02);
-  expectSmoothBothWays(moves, 0.1f, [](const Move& m) { return m.along; });
+  EXPECT_GT(rms(moves, along), 0.02);
+  expectSmoothBothWays(moves, 0.1f, along);
 }
 
 TEST(BumpFields, OutOfRangeIsRefusedByName) {
