@@ -30,6 +30,7 @@ float octave(const Eigen::Vector3f& p, float scale, std::uint64_t seed) {
   for (int c = 0; c < 8; ++c) {
     const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
     const float wt = (dx ? u : 1.0f - u) * (dy ? v : 1.0f - v) * (dz ? w : 1.0f - w);
+    if (wt == 0.0f) continue;  // on a lattice plane (a height field at z = 0): half the hashes
     acc += wt * nodeValue(i + dx, j + dy, k + dz, seed);
     weight2 += wt * wt;
   }
