@@ -192,6 +192,16 @@ int main(int argc, char** argv) {
     const LaserFit fit = fitLasers(clouds, sensor.height, ids, kSectors);
     for (const auto& line : fit.skipped) std::fprintf(stderr, "smac_fit_sensor: skipped %s\n", line.c_str());
     sensor.lasers = fit.lasers;
+    // How the real returns go missing: the mean length of the runs of lost returns between two
+    // returns of one surface, along each laser (the simulator draws its drop in such runs).
+    LostReturnRuns real_runs;
+    {
+      std::vector<int> firings;
+      for (const LaserGeometry& l : fit.lasers) firings.push_back(l.firings);
+      std::nth_element(firings.begin(), firings.begin() + firings.size() / 2, firings.end());
+      for (const Cloud& cloud : clouds) real_runs += lostReturnRuns(cloud, firings[firings.size() / 2]);
+      sensor.drop_run_length = std::max(1.0, std::round(real_runs.meanLength() * 10.0) / 10.0);
+    }
 
     // Simulated scans of the fitted geometry, with no extra drop: the per-laser returns to
     // calibrate the drop against.
@@ -296,6 +306,8 @@ int main(int argc, char** argv) {
       std::printf("\n| range m | gain | zero probability |\n|---|---|---|\n");
       for (const RemissionRangeRow& r : sensor.remission_by_range) std::printf("| %.1f | %.3f | %.3f |\n", r.range, r.gain, r.zero);
     }
+    std::printf("\nlost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run (drop_run_length)\n",
+                real_runs.runs, real_runs.firings, real_runs.meanLength());
     std::printf("wrote %s (%d real scans, remission transfer for %zu classes, remission by range in %zu rows)\n", out.c_str(),
                 fit.scans_used, transferred.size(), sensor.remission_by_range.size());
     return 0;

@@ -115,8 +115,8 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
   const SensorParams& proj = real.projection().sensor();
   o << "\n## Range image (" << proj.height << " x " << proj.width << ", fov " << fmt("%+.1f", proj.fov_up_deg) << " / "
     << fmt("%+.1f", proj.fov_down_deg) << " deg)\n\nScans: real " << real.scans() << " (" << real.labelledScans()
-    << " labelled), simulated " << simu.scans() << ". Pixel fill: real " << fmt("%.3f", real.pixelFill())
-    << ", simulated " << fmt("%.3f", simu.pixelFill()) << ".\n\n";
+    << " labelled), simulated " << simu.scans() << ". Pixel fill: real " << fmt("%.4f", real.pixelFill())
+    << ", simulated " << fmt("%.4f", simu.pixelFill()) << ".\n\n";
   o << "Fill per row (share of occupied pixels):\n\n| row | real | simulated | difference |\n|---|---|---|---|\n";
   const auto fr = real.rowFill(), fs = simu.rowFill();
   for (std::size_t r = 0; r < fr.size(); ++r)

@@ -70,6 +70,7 @@ void writeSensorFields(std::ostream& out, const SensorParams& s) {
   out << "sensor_mount_height " << s.mount_height << "\nsensor_mount_pitch_deg " << s.mount_pitch_deg
       << "\nsensor_mount_roll_deg " << s.mount_roll_deg << "\n";
   out << "sensor_range_noise_std " << s.range_noise_std << "\nsensor_dropout_rate " << s.dropout_rate << "\n";
+  if (s.drop_run_length != 1.0) out << "sensor_drop_run_length " << s.drop_run_length << "\n";  // files before it: 1
   writeList(out, "sensor_beam_elevations_deg", s.beam_elevations_deg);
   std::vector<double> lasers, sector_drop;
   const std::size_t sectors = s.lasers.empty() ? 0 : s.lasers.front().sector_drop.size();
@@ -120,6 +121,7 @@ SensorParams readSensorFields(const std::map<std::string, std::string>& f, const
     s.mount_roll_deg = number(f, "sensor_mount_roll_deg", source);
     s.range_noise_std = number(f, "sensor_range_noise_std", source);
     s.dropout_rate = number(f, "sensor_dropout_rate", source);
+    if (f.count("sensor_drop_run_length")) s.drop_run_length = number(f, "sensor_drop_run_length", source);
     s.beam_elevations_deg = parseList(field(f, "sensor_beam_elevations_deg", source), "sensor_beam_elevations_deg", source);
     const std::vector<double> lasers = parseList(field(f, "sensor_lasers", source), "sensor_lasers", source);
     if (lasers.size() % kLaserFields != 0)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -83,6 +84,7 @@ struct Firing {
   float time;                 // fraction of the sweep period at which it fires
   float drop_rate;            // the laser's own share of lost returns
   std::uint64_t index;        // key of its random draws
+  std::uint32_t laser;        // the beam or laser that fires it
 };
 
 Eigen::Matrix3f mountRotation(const SensorParams& sensor) {
@@ -108,7 +110,7 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
         const float d = -0.8f * yaw_step * (static_cast<float>((mix64(key + i) & 0xFFFFu) * (1.0 / 65536.0)) - 0.5f);
         const float cy = cyaw - d * syaw, sy = syaw + d * cyaw;
         out.push_back({Eigen::Vector3f::Zero(), Eigen::Vector3f(ce * cy, ce * sy, se),
-                       static_cast<float>((c + 0.5) / width), 0.0f, i});
+                       static_cast<float>((c + 0.5) / width), 0.0f, i, static_cast<std::uint32_t>(b)});
       }
     }
     return out;
@@ -145,7 +147,7 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
       out.push_back({Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(l.origin_z)),
                      Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(yaw)),
                                      static_cast<float>(std::cos(el) * std::sin(yaw)), static_cast<float>(std::sin(el))),
-                     static_cast<float>(turned), static_cast<float>(drop), i});
+                     static_cast<float>(turned), static_cast<float>(drop), i, static_cast<std::uint32_t>(b)});
     }
   }
   return out;
@@ -202,16 +204,42 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
   // A ray's random draws are hashes of its index, so whether its return is dropped (the
   // sensor's dropout and the laser's own rate) is known before it is cast: such rays are not
   // cast at all, which gives the same scan as casting them and dropping the return.
+  const auto dropDraw = [&](const Firing& fire) {
+    return static_cast<float>(mix64(RayRandom(key, fire.index).h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f);
+  };
   const auto dropped = [&](const Firing& fire) {
     const RayRandom rnd(key, fire.index);
     if (rnd.uniform(0, 0) < sensor.dropout_rate) return true;
-    return fire.drop_rate > 0.0f &&
-           static_cast<float>(mix64(rnd.h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f) < fire.drop_rate;
+    return fire.drop_rate > 0.0f && dropDraw(fire) < fire.drop_rate;
   };
   std::vector<std::uint32_t> cast_order;
   cast_order.reserve(firings.size());
-  for (std::size_t f = 0; f < firings.size(); ++f)
-    if (!dropped(firings[f])) cast_order.push_back(static_cast<std::uint32_t>(f));
+  if (sensor.drop_run_length <= 1.0) {
+    for (std::size_t f = 0; f < firings.size(); ++f)
+      if (!dropped(firings[f])) cast_order.push_back(static_cast<std::uint32_t>(f));
+  } else {
+    // Lost returns in runs along each laser (a two-state chain over its firings in order):
+    // a run ends after each firing with probability 1 / drop_run_length and starts with the
+    // probability that keeps the share of lost firings at the local rate p (from keeping:
+    // p / ((1 - p) L); when that exceeds 1, runs start at once and end with (1 - p) / p).
+    const double exit_rate = 1.0 / sensor.drop_run_length;
+    std::uint32_t laser = std::numeric_limits<std::uint32_t>::max();
+    bool in_run = false;
+    for (std::size_t f = 0; f < firings.size(); ++f) {
+      const Firing& fire = firings[f];
+      const double p = 1.0 - (1.0 - sensor.dropout_rate) * (1.0 - static_cast<double>(fire.drop_rate));
+      const double u = dropDraw(fire);
+      if (fire.laser != laser) {  // each laser starts in its stationary state
+        laser = fire.laser;
+        in_run = u < p;
+      } else if (in_run) {
+        in_run = p > 0.0 && u >= std::min(exit_rate, (1.0 - p) / p);
+      } else {
+        in_run = p > 0.0 && u < std::min(1.0, p / ((1.0 - p) * sensor.drop_run_length));
+      }
+      if (!in_run) cast_order.push_back(static_cast<std::uint32_t>(f));
+    }
+  }
   Ray rays[16];
   RayHit hits[16];
   for (std::size_t f0 = 0; f0 < cast_order.size(); f0 += 16) {

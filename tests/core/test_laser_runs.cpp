@@ -48,3 +48,29 @@ TEST(LaserRuns, SeamSliversJoinTheLaserBeforeThem) {
   // Without merging, the sliver is a run of its own.
   EXPECT_EQ(splitLaserRuns(c, 1).size(), 3u);
 }
+
+TEST(LaserRuns, LostReturnRunsCountGapsOnOneSurfaceOnly) {
+  // Two sweeps of 1000 firings at 10 m; laser 0 loses firings 100-104 (a run of 5) and 300
+  // (a run of 1); laser 1 loses 500-502, but its returns on either side lie at 10 and 14 m
+  // (an object's edge, not a lost return).
+  const Cloud full = sweeps(2, 1000);
+  Cloud c;
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    const std::size_t k = i % 1000;
+    if (i < 1000 && ((k >= 100 && k < 105) || k == 300)) continue;
+    if (i >= 1000 && k >= 500 && k < 503) continue;
+    pcl::PointXYZI p = full[i];
+    if (i >= 1000 && k >= 503 && k < 600) p.getVector3fMap() *= 1.4f;
+    c.push_back(p);
+  }
+  const LostReturnRuns runs = lostReturnRuns(c, 1000);
+  EXPECT_EQ(runs.runs, 2u);
+  EXPECT_EQ(runs.lost, 6u);
+  EXPECT_DOUBLE_EQ(runs.meanLength(), 3.0);
+  EXPECT_NEAR(static_cast<double>(runs.firings), 2000.0, 4.0);  // every firing but the two sweeps' first
+  LostReturnRuns twice = runs;
+  twice += runs;
+  EXPECT_EQ(twice.lost, 12u);
+  EXPECT_DOUBLE_EQ(twice.meanLength(), 3.0);
+  EXPECT_EQ(lostReturnRuns(sweeps(2, 1000), 1000).runs, 0u);
+}

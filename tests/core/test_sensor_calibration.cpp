@@ -1,5 +1,6 @@
 #include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -142,6 +143,21 @@ TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
   refused("remission_by_range:\n  - [30, -0.5, 0]\n", "gain must be within");
   refused("remission_by_range:\n  - [30, 0.5, 1.2]\n", "zero must be within");
   refused("remission_by_range:\n  - [30, .nan, 0.1]\n", "gain must be within");
+  refused("drop_run_length: 0.5\n", "drop_run_length");
+  refused("drop_run_length: .nan\n", "drop_run_length");
+}
+
+TEST(SensorCalibration, DropRunLengthIsWrittenOnlyWhenSetAndReadsBack) {
+  pcl_smac_test::ScratchDir dir;
+  SensorParams s = fittedLike();
+  writeSensorFile(dir.file("plain.yaml"), s);
+  EXPECT_EQ(SensorParams::load(dir.file("plain.yaml")).drop_run_length, 1.0);
+  std::ifstream plain(dir.file("plain.yaml"));
+  const std::string text((std::istreambuf_iterator<char>(plain)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("drop_run_length"), std::string::npos);  // files of sensors without runs stay as they were
+  s.drop_run_length = 8.5;
+  writeSensorFile(dir.file("runs.yaml"), s);
+  EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 8.5);
 }
 
 TEST(SensorCalibration, FitRecoversTheLasersOfASyntheticSweep) {

@@ -63,6 +63,27 @@ TEST(FittedSensor, LaserDropRemovesThatLasersReturns) {
   EXPECT_NEAR(static_cast<double>(after[40].size()) / before[40].size(), 0.5, 0.05);
 }
 
+TEST(FittedSensor, LostReturnsComeInRunsOfTheSensorsLengthAtTheSameRate) {
+  SensorParams sensor = fittedSensor();
+  for (int l = 30; l < 64; ++l) sensor.lasers[l].drop_rate = 0.2;
+  const SimulatedScan alone = Simulator(paramsWith(sensor)).scan(5);
+  sensor.drop_run_length = 12.0;
+  const SimulatedScan runs = Simulator(paramsWith(sensor)).scan(5);
+  sensor.drop_run_length = 1.0;
+  for (auto& l : sensor.lasers) l.drop_rate = 0.0;
+  const SimulatedScan none = Simulator(paramsWith(sensor)).scan(5);
+  const auto lost = [&](const SimulatedScan& s) {
+    return 1.0 - static_cast<double>(s.cloud.size()) / static_cast<double>(none.cloud.size());
+  };
+  const double rate = 0.2 * 34.0 / 64.0;  // the share of all firings the lasers drop
+  EXPECT_NEAR(lost(alone), rate, 0.015);
+  EXPECT_NEAR(lost(runs), rate, 0.02);
+  const LostReturnRuns a = lostReturnRuns(alone.cloud, 1880), r = lostReturnRuns(runs.cloud, 1880);
+  EXPECT_LT(a.meanLength(), 1.6);  // ray by ray: mostly single holes
+  EXPECT_GT(r.meanLength(), 6.0);
+  EXPECT_LT(r.runs * 3, a.runs);   // far fewer, longer holes
+}
+
 TEST(FittedSensor, RemissionTransferReshapesAClassOnly) {
   SensorParams sensor = fittedSensor();
   // A scan with parked cars in view.
@@ -114,7 +135,9 @@ TEST(FittedSensor, RemissionByRangeDarkensAndZeroesReturnsByTheirRange) {
       ++far_points;
       far_plain_zeros += a == 0.0f;
       far_zeros += b == 0.0f;
-      if (b != 0.0f) EXPECT_NEAR(b, 0.5f * a, 0.0051f) << "point " << i;  // KITTI's 0.01 steps
+      if (b != 0.0f) {
+        EXPECT_NEAR(b, 0.5f * a, 0.0051f) << "point " << i;  // KITTI's 0.01 steps
+      }
     }
   }
   ASSERT_GT(far_points, 2000u);

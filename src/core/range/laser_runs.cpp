@@ -1,5 +1,6 @@
 #include "pcl_smac/core/range/laser_runs.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pcl_smac {
@@ -28,6 +29,38 @@ std::vector<LaserRun> splitLaserRuns(const Cloud& cloud, std::size_t min_points)
     runs.erase(runs.begin());
   }
   return runs;
+}
+
+LostReturnRuns& LostReturnRuns::operator+=(const LostReturnRuns& o) {
+  runs += o.runs;
+  lost += o.lost;
+  firings += o.firings;
+  return *this;
+}
+
+LostReturnRuns lostReturnRuns(const Cloud& cloud, double firings_per_revolution, double range_tolerance,
+                              double max_range) {
+  LostReturnRuns out;
+  if (!(firings_per_revolution > 0.0)) return out;
+  const double step = 2.0 * M_PI / firings_per_revolution;
+  for (const LaserRun& run : splitLaserRuns(cloud)) {
+    for (std::size_t i = run.begin + 1; i < run.end; ++i) {
+      const auto& a = cloud[i - 1];
+      const auto& b = cloud[i];
+      double d = std::atan2(b.y, b.x) - std::atan2(a.y, a.x);
+      if (d < -M_PI) d += 2.0 * M_PI;  // across the wrap at +-pi
+      if (d < 0.0 || d > M_PI / 4.0) continue;  // out of order (deskewing) or a long blind arc
+      const long steps = std::lround(d / step);
+      out.firings += static_cast<std::size_t>(std::max(1L, steps));
+      if (steps < 2) continue;
+      const double ra = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+      const double rb = std::sqrt(b.x * b.x + b.y * b.y + b.z * b.z);
+      if (std::max(ra, rb) >= max_range || std::abs(ra - rb) > range_tolerance * std::min(ra, rb)) continue;
+      ++out.runs;
+      out.lost += static_cast<std::size_t>(steps - 1);
+    }
+  }
+  return out;
 }
 
 }  // namespace pcl_smac

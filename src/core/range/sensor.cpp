@@ -111,6 +111,7 @@ SensorParams SensorParams::load(const std::string& path) {
     get("beam_elevations_deg", s.beam_elevations_deg);
     get("range_noise_std", s.range_noise_std);
     get("dropout_rate", s.dropout_rate);
+    get("drop_run_length", s.drop_run_length);
     get("intensity_scale", s.intensity_scale);
     readSensorCalibration(root, s);
   } catch (const YAML::Exception& e) {
@@ -161,6 +162,8 @@ void SensorParams::validate() const {
     throw Error("sensor mount_pitch_deg and mount_roll_deg must be within 30 deg");
   if (range_noise_std < 0.0 || dropout_rate < 0.0 || dropout_rate >= 1.0)
     throw Error("sensor noise parameters out of range");
+  if (!(drop_run_length >= 1.0 && drop_run_length <= 10000.0))
+    throw Error("sensor drop_run_length must be within [1, 10000] firings");
   for (double e : beam_elevations_deg)
     if (!std::isfinite(e)) throw Error("sensor beam elevations must be finite");
   validateSensorCalibration(*this);

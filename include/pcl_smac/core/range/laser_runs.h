@@ -25,4 +25,23 @@ struct LaserRun {
 /// `min_points` is merged into the run before it.
 std::vector<LaserRun> splitLaserRuns(const Cloud& cloud, std::size_t min_points = 64);
 
+/// Runs of lost returns along the lasers of a scan stored in laser order: an azimuth step of
+/// k firings between consecutive returns of one laser is a run of k - 1 lost returns. Only
+/// runs between two returns of one surface count (ranges within `range_tolerance` of the
+/// nearer one, both nearer than `max_range` metres), so that sky and the edges of objects
+/// are not taken for lost returns.
+struct LostReturnRuns {
+  std::size_t runs = 0;      ///< Runs of at least one lost return.
+  std::size_t lost = 0;      ///< Lost returns in them.
+  std::size_t firings = 0;   ///< Firings the scan's lasers swept (returns and lost ones).
+  /// Mean lost returns per run (0 without runs).
+  double meanLength() const { return runs ? static_cast<double>(lost) / static_cast<double>(runs) : 0.0; }
+  LostReturnRuns& operator+=(const LostReturnRuns& o);
+};
+
+/// The runs of `cloud` (lasers from splitLaserRuns) for a sensor firing
+/// `firings_per_revolution` times per laser and turn.
+LostReturnRuns lostReturnRuns(const Cloud& cloud, double firings_per_revolution, double range_tolerance = 0.05,
+                              double max_range = 20.0);
+
 }  // namespace pcl_smac

@@ -80,6 +80,10 @@ struct SensorParams {
   std::vector<double> beam_elevations_deg;
   double range_noise_std = 0.02;  ///< Gaussian range noise, metres (simulator).
   double dropout_rate = 0.02;     ///< Fraction of valid returns randomly lost (simulator).
+  /// Mean length, in firings, of a run of lost returns along one laser (simulator): the
+  /// rates (dropout_rate, each laser's drop) are kept, but lost returns come in runs, as a
+  /// real sensor's do, instead of ray by ray. 1: each ray is drawn alone.
+  double drop_run_length = 1.0;
   double intensity_scale = 1.0;   ///< Multiplies stored intensity to get remission in [0,1].
   /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
   std::vector<LaserGeometry> lasers;
@@ -125,7 +129,7 @@ struct SensorParams {
   static constexpr long long kMaxImagePixels = 1LL << 24;
   /// Throws pcl_smac::Error when a field is out of range (non-positive size, more than
   /// kMaxImagePixels pixels, empty fov, fewer fitted lasers than image rows, a laser, a
-  /// remission transfer or a remission-by-range row out of range).
+  /// remission transfer or a remission-by-range row out of range, a drop run length below 1).
   void validate() const;
 };
 
