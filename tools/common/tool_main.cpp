@@ -2,8 +2,10 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <iostream>
 #include <new>
 
 #include <boost/program_options/errors.hpp>
@@ -12,8 +14,40 @@
 #include "pcl_smac/core/io/formats.h"
 
 namespace pcl_smac::tools {
+namespace {
+
+// AddressSanitizer builds check for leaks when the process exits normally.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kLeakCheckAtExit = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kLeakCheckAtExit = true;
+#else
+constexpr bool kLeakCheckAtExit = false;
+#endif
+#else
+constexpr bool kLeakCheckAtExit = false;
+#endif
+
+int runBody(const char* tool_name, const std::function<int()>& body);
+
+}  // namespace
 
 int runTool(const char* tool_name, const std::function<int()>& body) {
+  const int code = runBody(tool_name, body);
+  if (kLeakCheckAtExit) return code;
+  // The tool's own objects are gone and its files written, closed and renamed: what a normal
+  // exit adds is the teardown of the libraries' statics and thread pools (LibTorch, oneDNN,
+  // PCL, VTK), a noticeable share of a short run. Flush the streams and leave without it.
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+
+namespace {
+
+int runBody(const char* tool_name, const std::function<int()>& body) {
   // A file-size limit (ulimit -f) or a full quota must surface as a failed write (EFBIG)
   // that the atomic writers report and clean up, not kill the tool mid-write.
   std::signal(SIGXFSZ, SIG_IGN);
@@ -36,6 +70,8 @@ int runTool(const char* tool_name, const std::function<int()>& body) {
     return 1;
   }
 }
+
+}  // namespace
 
 std::string withSuffix(const std::string& path, const std::string& suffix) {
   const std::filesystem::path p(path);

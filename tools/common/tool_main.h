@@ -14,7 +14,9 @@ struct UsageError {
 };
 
 /// Runs `body`, catching pcl_smac::Error, Boost.Program_options errors, UsageError and
-/// std::exception. Prints "<tool>: error: <message>" and returns the exit code.
+/// std::exception (printed as "<tool>: error: <message>"), then ends the process with the
+/// exit code after flushing the standard streams, without the libraries' static teardown
+/// (in AddressSanitizer builds it returns the code, so that the leak check at exit runs).
 int runTool(const char* tool_name, const std::function<int()>& body);
 
 /// `path` with its extension replaced by `suffix` ("out.pcd", "_key.csv" -> "out_key.csv").
