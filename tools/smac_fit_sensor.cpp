@@ -4,7 +4,8 @@
 // firings per revolution (core/range/laser_fit.h), and the share of returns lost, calibrated
 // against simulated scans of the fitted geometry. With labelled frames, also the per-class
 // remission transfer that maps the simulator's remission distribution onto the real one, and
-// with --remission-by-range the remission's fall-off with range.
+// with --remission-by-range the remission's fall-off with range. Always the lasers' relative
+// remission gains; with --drop-runs the lost returns drawn in runs of the measured length.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> scan_roots, labelled_roots;
     std::string out, base_name, name;
     int sim_scans = 20, max_scans = 0;
-    bool by_range = false;
+    bool by_range = false, drop_runs = false;
     po::options_description opts("Usage: smac_fit_sensor --scans ROOT [--scans ROOT ...] [--labelled ROOT ...] --out FILE.yaml");
     opts.add_options()("help,h", "show this help")
         ("scans", po::value(&scan_roots)->multitoken(),
@@ -146,6 +147,9 @@ int main(int argc, char** argv) {
         ("remission-by-range", po::bool_switch(&by_range),
          "also fit the remission's fall-off with range (needs --labelled): the transfer from the returns within 25 m, "
          "then a gain and a zero probability per 5 m beyond")
+        ("drop-runs", po::bool_switch(&drop_runs),
+         "let the simulator lose returns in runs of the mean length measured on the real lasers (drop_run_length), "
+         "instead of ray by ray; the rates stay the same")
         ("out", po::value(&out), "sensor YAML to write");
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;
@@ -192,15 +196,20 @@ int main(int argc, char** argv) {
     const LaserFit fit = fitLasers(clouds, sensor.height, ids, kSectors);
     for (const auto& line : fit.skipped) std::fprintf(stderr, "smac_fit_sensor: skipped %s\n", line.c_str());
     sensor.lasers = fit.lasers;
+    // The lasers' relative sensitivities (from the returns alone), before the simulated scans
+    // that the remission transfer is fitted on, so that the transfer keeps them.
+    const std::vector<double> gains = fitLaserRemissionGains(clouds, sensor.height);
+    for (std::size_t l = 0; l < sensor.lasers.size(); ++l) sensor.lasers[l].remission_gain = std::round(gains[l] * 1000.0) / 1000.0;
     // How the real returns go missing: the mean length of the runs of lost returns between two
-    // returns of one surface, along each laser (the simulator draws its drop in such runs).
+    // returns of one surface, along each laser (with --drop-runs the simulator draws its drop in
+    // such runs; docs/simulator.md, "Measured: lost returns in runs").
     LostReturnRuns real_runs;
     {
       std::vector<int> firings;
       for (const LaserGeometry& l : fit.lasers) firings.push_back(l.firings);
       std::nth_element(firings.begin(), firings.begin() + firings.size() / 2, firings.end());
       for (const Cloud& cloud : clouds) real_runs += lostReturnRuns(cloud, firings[firings.size() / 2]);
-      sensor.drop_run_length = std::max(1.0, std::round(real_runs.meanLength() * 10.0) / 10.0);
+      sensor.drop_run_length = drop_runs ? std::max(1.0, std::round(real_runs.meanLength() * 10.0) / 10.0) : 1.0;
     }
 
     // Simulated scans of the fitted geometry, with no extra drop: the per-laser returns to
@@ -294,20 +303,20 @@ int main(int argc, char** argv) {
                          (by_range ? " (fitted on the returns within " + std::to_string(static_cast<int>(kTransferRange)) +
                                          " m); remission by range from the labelled returns beyond it"
                                    : std::string())});
-    std::printf("| laser | elevation deg | origin z m | sin deg | cos deg | firings | drop | spread deg | residual deg | returns real | returns sim |\n"
-                "|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| laser | elevation deg | origin z m | sin deg | cos deg | firings | drop | remission gain | spread deg | residual deg | returns real | returns sim |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (std::size_t l = 0; l < sensor.lasers.size(); ++l) {
       const LaserGeometry& g = sensor.lasers[l];
-      std::printf("| %zu | %.3f | %.3f | %.3f | %.3f | %d | %.3f | %.3f | %.3f | %.0f | %.0f |\n", l, g.elevation_deg,
-                  g.origin_z, g.sin_deg, g.cos_deg, g.firings, g.drop_rate, fit.spread_deg[l], fit.residual_deg[l],
+      std::printf("| %zu | %.3f | %.3f | %.3f | %.3f | %d | %.3f | %.3f | %.3f | %.3f | %.0f | %.0f |\n", l, g.elevation_deg,
+                  g.origin_z, g.sin_deg, g.cos_deg, g.firings, g.drop_rate, g.remission_gain, fit.spread_deg[l], fit.residual_deg[l],
                   fit.points_per_scan[l], sim_points[l] / sim_used);
     }
     if (by_range) {
       std::printf("\n| range m | gain | zero probability |\n|---|---|---|\n");
       for (const RemissionRangeRow& r : sensor.remission_by_range) std::printf("| %.1f | %.3f | %.3f |\n", r.range, r.gain, r.zero);
     }
-    std::printf("\nlost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run (drop_run_length)\n",
-                real_runs.runs, real_runs.firings, real_runs.meanLength());
+    std::printf("\nlost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run%s\n", real_runs.runs,
+                real_runs.firings, real_runs.meanLength(), drop_runs ? " (drop_run_length)" : "");
     std::printf("wrote %s (%d real scans, remission transfer for %zu classes, remission by range in %zu rows)\n", out.c_str(),
                 fit.scans_used, transferred.size(), sensor.remission_by_range.size());
     return 0;

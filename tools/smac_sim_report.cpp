@@ -139,10 +139,13 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
     << real.options().zero_remission << "), and the texture: the correlation of the remission of horizontally adjacent "
        "pixels of the class whose ranges agree within "
     << fmt("%.0f", 100.0 * real.options().drop_range_tolerance)
-    << " % (1 smooth, 0 speckled):\n\n| class | points real | points simulated | TV distance | zero share real | zero share simulated "
-       "| neighbour correlation real | neighbour correlation simulated |\n|---|---|---|---|---|---|---|---|\n";
+    << " % (1 smooth, 0 speckled), and the same for vertically adjacent pixels (neighbouring lasers, which differ in "
+       "sensitivity on a real sensor):\n\n| class | points real | points simulated | TV distance | zero share real | zero share simulated "
+       "| neighbour correlation real | neighbour correlation simulated | vertical neighbour correlation real | vertical neighbour "
+       "correlation simulated |\n|---|---|---|---|---|---|---|---|---|---|\n";
   const auto zr = real.zeroRemissionShare(), zs = simu.zeroRemissionShare();
   const auto nr = real.classNeighbourCorrelation(), ns = simu.classNeighbourCorrelation();
+  const auto vr = real.classVerticalNeighbourCorrelation(), vs = simu.classVerticalNeighbourCorrelation();
   auto corr = [](const std::map<int, double>& m, int t) {
     const auto it = m.find(t);
     return it == m.end() ? std::string("-") : fmt("%.2f", it->second);
@@ -155,7 +158,7 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
     o << "| " << config.trainName(t) << " | " << (hr ? ri->second.total() : 0) << " | " << (hs ? si->second.total() : 0)
       << " | " << (hr && hs ? optionalFmt("%.3f", sim::totalVariation(ri->second, si->second)) : std::string("-"))
       << " | " << (hr ? fmt("%.3f", zr.at(t)) : std::string("-")) << " | " << (hs ? fmt("%.3f", zs.at(t)) : std::string("-"))
-      << " | " << corr(nr, t) << " | " << corr(ns, t) << " |\n";
+      << " | " << corr(nr, t) << " | " << corr(ns, t) << " | " << corr(vr, t) << " | " << corr(vs, t) << " |\n";
   }
   o << "\nRemission over all points (" << real.options().all_remission_bin << " bins): TV distance "
     << optionalFmt("%.3f", sim::totalVariation(real.remission(), simu.remission())) << " (real " << real.remission().total()

@@ -1,5 +1,6 @@
 #include "sensor_header_fields.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -81,6 +82,11 @@ void writeSensorFields(std::ostream& out, const SensorParams& s) {
   writeList(out, "sensor_lasers", lasers);
   out << "sensor_laser_sectors " << sectors << "\n";
   writeList(out, "sensor_laser_sector_drop", sector_drop);
+  if (std::any_of(s.lasers.begin(), s.lasers.end(), [](const LaserGeometry& l) { return l.remission_gain != 1.0; })) {
+    std::vector<double> gains;  // model files before it have none: every gain 1
+    for (const LaserGeometry& l : s.lasers) gains.push_back(l.remission_gain);
+    writeList(out, "sensor_laser_remission_gain", gains);
+  }
   if (!s.remission_by_range.empty()) {
     std::vector<double> rows;
     for (const RemissionRangeRow& r : s.remission_by_range) rows.insert(rows.end(), {r.range, r.gain, r.zero});
@@ -142,6 +148,13 @@ SensorParams readSensorFields(const std::map<std::string, std::string>& f, const
       l.sector_drop.assign(drop.begin() + static_cast<std::ptrdiff_t>(i * sectors),
                            drop.begin() + static_cast<std::ptrdiff_t>((i + 1) * sectors));
       s.lasers.push_back(std::move(l));
+    }
+    if (f.count("sensor_laser_remission_gain")) {
+      const std::vector<double> gains =
+          parseList(field(f, "sensor_laser_remission_gain", source), "sensor_laser_remission_gain", source);
+      if (gains.size() != s.lasers.size())
+        throw fileError(source, "model header: 'sensor_laser_remission_gain' needs one value per laser in 'sensor_lasers'");
+      for (std::size_t i = 0; i < gains.size(); ++i) s.lasers[i].remission_gain = gains[i];
     }
     if (f.count("sensor_remission_by_range")) {  // model files before it have none
       const std::vector<double> rows =

@@ -200,16 +200,27 @@ std::map<int, double> RangeImageStatistics::classNeighbourCorrelation() const {
   return out;
 }
 
+std::map<int, double> RangeImageStatistics::classVerticalNeighbourCorrelation() const {
+  std::map<int, double> out;
+  for (const auto& [train, sums] : class_vertical_neighbours_) out[train] = sums.value();
+  return out;
+}
+
 void RangeImageStatistics::addNeighbourCorrelation(const RangeImage& image, const std::vector<int>& point_train) {
+  // Pixels a and b of one class whose ranges agree: one surface.
+  const auto add = [&](std::map<int, NeighbourCorrelation>& sums, std::size_t a, std::size_t b) {
+    const std::int32_t p = image.pixel_point[a], q = image.pixel_point[b];
+    if (p < 0 || q < 0) return;
+    const int train = point_train[static_cast<std::size_t>(p)];
+    if (train < 0 || train != point_train[static_cast<std::size_t>(q)]) return;
+    const double ra = image.range[a], rb = image.range[b];
+    if (std::abs(ra - rb) > options_.drop_range_tolerance * 0.5 * (ra + rb)) return;
+    sums[train].add(image.remission[a], image.remission[b]);
+  };
   for (int r = 0; r < image.height; ++r)
-    for (int c = 0; c + 1 < image.width; ++c) {
-      const std::int32_t p = image.pixel_point[image.index(r, c)], q = image.pixel_point[image.index(r, c + 1)];
-      if (p < 0 || q < 0) continue;
-      const int train = point_train[static_cast<std::size_t>(p)];
-      if (train < 0 || train != point_train[static_cast<std::size_t>(q)]) continue;
-      const double ra = image.range[image.index(r, c)], rb = image.range[image.index(r, c + 1)];
-      if (std::abs(ra - rb) > options_.drop_range_tolerance * 0.5 * (ra + rb)) continue;
-      class_neighbours_[train].add(image.remission[image.index(r, c)], image.remission[image.index(r, c + 1)]);
+    for (int c = 0; c < image.width; ++c) {
+      if (c + 1 < image.width) add(class_neighbours_, image.index(r, c), image.index(r, c + 1));
+      if (r + 1 < image.height) add(class_vertical_neighbours_, image.index(r, c), image.index(r + 1, c));
     }
 }
 

@@ -143,6 +143,8 @@ TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
   refused("remission_by_range:\n  - [30, -0.5, 0]\n", "gain must be within");
   refused("remission_by_range:\n  - [30, 0.5, 1.2]\n", "zero must be within");
   refused("remission_by_range:\n  - [30, .nan, 0.1]\n", "gain must be within");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 0.1]\nlaser_remission_gain: [1.0, 1.1]\n", "one value per laser");
+  refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 0.1]\nlaser_remission_gain: [0]\n", "remission gain");
   refused("drop_run_length: 0.5\n", "drop_run_length");
   refused("drop_run_length: .nan\n", "drop_run_length");
 }
@@ -158,6 +160,41 @@ TEST(SensorCalibration, DropRunLengthIsWrittenOnlyWhenSetAndReadsBack) {
   s.drop_run_length = 8.5;
   writeSensorFile(dir.file("runs.yaml"), s);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 8.5);
+}
+
+TEST(SensorCalibration, LaserRemissionGainsReadBackAndAreWrittenOnlyWhenSet) {
+  pcl_smac_test::ScratchDir dir;
+  SensorParams s = fittedLike();
+  writeSensorFile(dir.file("plain.yaml"), s);
+  std::ifstream plain(dir.file("plain.yaml"));
+  const std::string text((std::istreambuf_iterator<char>(plain)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("laser_remission_gain"), std::string::npos);
+  for (int l = 0; l < 64; ++l) s.lasers[l].remission_gain = 0.5 + 0.01 * l;
+  writeSensorFile(dir.file("gains.yaml"), s);
+  const SensorParams r = SensorParams::load(dir.file("gains.yaml"));
+  for (int l = 0; l < 64; ++l) EXPECT_NEAR(r.lasers[l].remission_gain, 0.5 + 0.01 * l, 1e-9) << l;
+}
+
+TEST(SensorCalibration, FitRecoversTheLasersRemissionGainsFromTheReturnsAlone) {
+  // Four lasers 0.4 deg apart sweep a wall 10 m away whose brightness varies along it; each
+  // laser sees it through its own gain.
+  const double gain[4] = {1.2, 0.8, 1.0, 1.3};
+  const int firings = 2000;
+  Cloud cloud;
+  for (int l = 0; l < 4; ++l)
+    for (int k = 0; k < firings; ++k) {
+      const double yaw = std::remainder((k + 0.5) * 2.0 * M_PI / firings, 2.0 * M_PI);
+      const double el = (1.0 - 0.4 * l) * M_PI / 180.0, range = 10.0;
+      const double albedo = 0.3 + 0.1 * std::sin(7.0 * yaw) + 0.05 * std::cos(23.0 * yaw);
+      cloud.push_back(pcl::PointXYZI(static_cast<float>(range * std::cos(el) * std::cos(yaw)),
+                                     static_cast<float>(range * std::cos(el) * std::sin(yaw)),
+                                     static_cast<float>(range * std::sin(el)), static_cast<float>(gain[l] * albedo)));
+    }
+  const std::vector<double> fitted = fitLaserRemissionGains({cloud, Cloud()}, 4);
+  ASSERT_EQ(fitted.size(), 4u);
+  const double mean = std::pow(gain[0] * gain[1] * gain[2] * gain[3], 0.25);
+  for (int l = 0; l < 4; ++l) EXPECT_NEAR(fitted[l], gain[l] / mean, 0.01) << l;
+  EXPECT_THROW(fitLaserRemissionGains({Cloud()}, 4), Error);
 }
 
 TEST(SensorCalibration, FitRecoversTheLasersOfASyntheticSweep) {

@@ -42,6 +42,7 @@ SensorParams fittedSensor() {
     l.firings = 2000 + i;
     l.drop_rate = 0.001 * i;
     l.sector_drop = {0.1, 0.2 + 0.001 * i, 0.0, 0.5};
+    l.remission_gain = 0.7 + 0.01 * i;
     s.lasers.push_back(l);
   }
   s.remission_transfer[10] = RemissionTransfer{{0.0, 0.1, 0.3}, {0.0, 0.05, 0.9}};
@@ -70,6 +71,7 @@ void expectSameSensor(const SensorParams& a, const SensorParams& b) {
   for (std::size_t i = 0; i < a.lasers.size(); ++i) {
     EXPECT_EQ(a.lasers[i].elevation_deg, b.lasers[i].elevation_deg) << "laser " << i;
     EXPECT_EQ(a.lasers[i].origin_z, b.lasers[i].origin_z) << "laser " << i;
+    EXPECT_EQ(a.lasers[i].remission_gain, b.lasers[i].remission_gain) << "laser " << i;
     EXPECT_EQ(a.lasers[i].sin_deg, b.lasers[i].sin_deg) << "laser " << i;
     EXPECT_EQ(a.lasers[i].cos_deg, b.lasers[i].cos_deg) << "laser " << i;
     EXPECT_EQ(a.lasers[i].firings, b.lasers[i].firings) << "laser " << i;

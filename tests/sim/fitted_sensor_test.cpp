@@ -84,6 +84,30 @@ TEST(FittedSensor, LostReturnsComeInRunsOfTheSensorsLengthAtTheSameRate) {
   EXPECT_LT(r.runs * 3, a.runs);   // far fewer, longer holes
 }
 
+TEST(FittedSensor, ALasersRemissionGainScalesItsReturnsOnly) {
+  SensorParams sensor = fittedSensor();
+  const SimulatedScan plain = Simulator(paramsWith(sensor)).scan(5);
+  sensor.lasers[40].remission_gain = 0.5;
+  const SimulatedScan dim = Simulator(paramsWith(sensor)).scan(5);
+  ASSERT_EQ(plain.cloud.size(), dim.cloud.size());
+  const auto runs = splitLaserRuns(plain.cloud);
+  ASSERT_EQ(runs.size(), 64u);
+  std::size_t scaled = 0;
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i) {
+    ASSERT_EQ(plain.cloud[i].getVector3fMap(), dim.cloud[i].getVector3fMap()) << i;
+    const float a = plain.cloud[i].intensity, b = dim.cloud[i].intensity;
+    if (i >= runs[40].begin && i < runs[40].end) {
+      if (a < 0.99f) {
+        EXPECT_NEAR(b, 0.5f * a, 0.0076f) << "point " << i;  // both rounded to KITTI's 0.01 steps
+      }
+      scaled += a > 0.05f;
+    } else {
+      EXPECT_EQ(a, b) << "point " << i;
+    }
+  }
+  EXPECT_GT(scaled, 500u);
+}
+
 TEST(FittedSensor, RemissionTransferReshapesAClassOnly) {
   SensorParams sensor = fittedSensor();
   // A scan with parked cars in view.

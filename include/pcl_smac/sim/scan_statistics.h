@@ -196,8 +196,12 @@ class RangeImageStatistics {
   /// Ray drop per train id of labelled scans, all ranges: a dropped run counts for the class
   /// of its nearer neighbour, a returned ray for its own class.
   const std::map<int, RayDropBin>& classRayDrop() const { return class_ray_drop_; }
-  /// Neighbour remission correlation per train id (labelled scans).
+  /// Neighbour remission correlation per train id (labelled scans), of horizontally adjacent
+  /// pixels (one laser, consecutive firings).
   std::map<int, double> classNeighbourCorrelation() const;
+  /// The same for vertically adjacent pixels (neighbouring lasers): below the horizontal one
+  /// where the lasers differ in sensitivity.
+  std::map<int, double> classVerticalNeighbourCorrelation() const;
 
  private:
   void addRayDrop(const RangeImage& image, const std::vector<int>& point_train);
@@ -215,7 +219,7 @@ class RangeImageStatistics {
   std::map<int, std::size_t> class_zero_;
   std::vector<RayDropBin> ray_drop_;
   std::map<int, RayDropBin> class_ray_drop_;
-  std::map<int, NeighbourCorrelation> class_neighbours_;
+  std::map<int, NeighbourCorrelation> class_neighbours_, class_vertical_neighbours_;
 };
 
 /// The thresholds of the realism report (simulated against real).

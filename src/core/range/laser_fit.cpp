@@ -145,4 +145,49 @@ LaserFit fitLasers(const std::vector<Cloud>& scans, int lasers, const std::vecto
   return fit;
 }
 
+std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int lasers, double max_azimuth) {
+  if (lasers <= 0) throw Error("fitLaserRemissionGains needs a positive laser count");
+  struct Return {
+    float yaw, range, remission;
+  };
+  std::vector<std::vector<double>> log_ratio(static_cast<std::size_t>(lasers > 1 ? lasers - 1 : 0));
+  int used = 0;
+  for (const Cloud& cloud : scans) {
+    const std::vector<LaserRun> runs = splitLaserRuns(cloud);
+    if (static_cast<int>(runs.size()) != lasers) continue;
+    ++used;
+    std::vector<std::vector<Return>> by_laser(runs.size());
+    for (std::size_t l = 0; l < runs.size(); ++l) {
+      for (std::size_t i = runs[l].begin; i < runs[l].end; ++i) {
+        const auto& p = cloud[i];
+        const float range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+        if (std::isfinite(range) && range > 0.5f && range < 30.0f && p.intensity > 0.02f)
+          by_laser[l].push_back({std::atan2(p.y, p.x), range, p.intensity});
+      }
+      std::sort(by_laser[l].begin(), by_laser[l].end(), [](const Return& a, const Return& b) { return a.yaw < b.yaw; });
+    }
+    for (std::size_t l = 0; l + 1 < by_laser.size(); ++l) {
+      const std::vector<Return>& below = by_laser[l + 1];
+      for (const Return& a : by_laser[l]) {
+        const auto it = std::lower_bound(below.begin(), below.end(), a.yaw,
+                                         [](const Return& r, float yaw) { return r.yaw < yaw; });
+        const Return* best = nullptr;
+        for (auto j = it == below.begin() ? it : it - 1; j != below.end() && j <= it; ++j)
+          if (!best || std::abs(j->yaw - a.yaw) < std::abs(best->yaw - a.yaw)) best = &*j;
+        if (best && std::abs(best->yaw - a.yaw) < max_azimuth && std::abs(best->range - a.range) < 0.03f * a.range)
+          log_ratio[l].push_back(std::log(static_cast<double>(a.remission) / best->remission));
+      }
+    }
+  }
+  if (used == 0) throw Error("no scan splits into " + std::to_string(lasers) + " laser runs (are the points in laser order?)");
+  std::vector<double> log_gain(static_cast<std::size_t>(lasers), 0.0);
+  for (std::size_t l = 0; l < log_ratio.size(); ++l)
+    log_gain[l + 1] = log_gain[l] - (log_ratio[l].empty() ? 0.0 : median(log_ratio[l]));
+  double mean = 0.0;
+  for (double g : log_gain) mean += g / lasers;
+  std::vector<double> gains;
+  for (double g : log_gain) gains.push_back(std::exp(g - mean));
+  return gains;
+}
+
 }  // namespace pcl_smac

@@ -93,6 +93,12 @@ void readSensorCalibration(const detail::YamlMap& root, SensorParams& s) {
     for (std::size_t i = 0; i < sectors.size(); ++i)
       s.lasers[i].sector_drop = numbers(sectors[i], "laser_sector_drop " + std::to_string(i));
   }
+  if (const YAML::Node gains = root["laser_remission_gain"]) {
+    const std::vector<double> v = numbers(gains, "laser_remission_gain");
+    if (v.size() != s.lasers.size())
+      throw Error("'laser_remission_gain' needs one value per laser (" + std::to_string(s.lasers.size()) + ")");
+    for (std::size_t i = 0; i < v.size(); ++i) s.lasers[i].remission_gain = v[i];
+  }
   if (const YAML::Node rows = root["remission_by_range"]) {
     if (!rows.IsSequence()) throw Error("'remission_by_range' must be a list of [range, gain, zero]");
     s.remission_by_range.clear();
@@ -135,6 +141,7 @@ void validateSensorCalibration(const SensorParams& s) {
     if (l.sector_drop.size() > 4096) throw Error(name + ": more than 4096 drop sectors");
     for (double d : l.sector_drop)
       if (!(d >= 0.0 && d <= 1.0)) throw Error(name + ": sector drops must be within [0, 1]");
+    if (!(l.remission_gain > 0.0 && l.remission_gain <= 10.0)) throw Error(name + ": remission gain must be within (0, 10]");
   }
   if (s.remission_by_range.size() > 4096) throw Error("remission_by_range: more than 4096 rows");
   for (std::size_t i = 0; i < s.remission_by_range.size(); ++i) {
@@ -186,6 +193,11 @@ void writeSensorFile(const std::string& path, const SensorParams& s, const std::
       for (std::size_t i = 0; i < l.sector_drop.size(); ++i) o << (i ? ", " : "") << l.sector_drop[i];
       o << "]\n";
     }
+  }
+  if (std::any_of(s.lasers.begin(), s.lasers.end(), [](const LaserGeometry& l) { return l.remission_gain != 1.0; })) {
+    o << "# per laser, top to bottom, the raw remission's gain before the transfer\nlaser_remission_gain: [";
+    for (std::size_t i = 0; i < s.lasers.size(); ++i) o << (i ? ", " : "") << s.lasers[i].remission_gain;
+    o << "]\n";
   }
   if (!s.remission_transfer.empty()) {
     o << "# raw class id: simulated remission quantiles 'from' -> real remission quantiles 'to'\n"

@@ -32,6 +32,14 @@ struct LaserFit {
 LaserFit fitLasers(const std::vector<Cloud>& scans, int lasers, const std::vector<std::string>& names = {},
                    int sectors = 32);
 
+/// Relative remission gains of `lasers` lasers (top to bottom, geometric mean 1) from scans
+/// stored in laser order, no labels needed: for each pair of neighbouring lasers, the median
+/// log ratio of the remission of their returns at the same azimuth (within `max_azimuth`
+/// radians) from one surface (ranges within 3 %, nearer than 30 m, both remissions above
+/// 0.02), chained from the top laser. Scans that do not split into `lasers` runs are left
+/// out; a pair without such returns counts as equal. Throws pcl_smac::Error when no scan splits.
+std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int lasers, double max_azimuth = 0.0025);
+
 /// Azimuth sector (0 .. sectors - 1, counted from azimuth -pi) of a point.
 int sectorOf(const pcl::PointXYZI& p, int sectors);
 

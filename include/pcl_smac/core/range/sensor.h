@@ -25,6 +25,10 @@ struct LaserGeometry {
   /// counted from -pi); replaces drop_rate when set. Models what a mean rate cannot: the
   /// ego vehicle's body hiding the lowest lasers ahead and behind.
   std::vector<double> sector_drop;
+  /// Relative sensitivity of this laser (the lasers' geometric mean is 1): the simulator
+  /// multiplies the raw remission of its returns by it before the remission transfer, so that
+  /// neighbouring lasers see one surface as differently bright as a real sensor's do.
+  double remission_gain = 1.0;
 };
 
 /// Piecewise-linear remission transfer for one class: the simulator's raw remission at the
@@ -129,7 +133,7 @@ struct SensorParams {
   static constexpr long long kMaxImagePixels = 1LL << 24;
   /// Throws pcl_smac::Error when a field is out of range (non-positive size, more than
   /// kMaxImagePixels pixels, empty fov, fewer fitted lasers than image rows, a laser, a
-  /// remission transfer or a remission-by-range row out of range, a drop run length below 1).
+  /// remission transfer or a remission-by-range row out of range, a drop run length below 1, a laser remission gain outside (0, 10]).
   void validate() const;
 };
 
