@@ -5,7 +5,7 @@
 // against simulated scans of the fitted geometry. With labelled frames, also the per-class
 // remission transfer that maps the simulator's remission distribution onto the real one, and
 // with --remission-by-range the remission's fall-off with range. Always the lasers' relative
-// remission gains; with --drop-runs the lost returns drawn in runs of the measured length.
+// remission gains and the alternation of consecutive firings; with --drop-runs the lost returns drawn in runs of the measured length.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -200,6 +200,8 @@ int main(int argc, char** argv) {
     // that the remission transfer is fitted on, so that the transfer keeps them.
     const std::vector<double> gains = fitLaserRemissionGains(clouds, sensor.height);
     for (std::size_t l = 0; l < sensor.lasers.size(); ++l) sensor.lasers[l].remission_gain = std::round(gains[l] * 1000.0) / 1000.0;
+    // And how consecutive firings of a laser alternate in remission.
+    sensor.remission_parity = std::round(fitRemissionParity(clouds, fit.lasers) * 1000.0) / 1000.0;
     // How the real returns go missing: the mean length of the runs of lost returns between two
     // returns of one surface, along each laser (with --drop-runs the simulator draws its drop in
     // such runs; docs/simulator.md, "Measured: lost returns in runs").
@@ -315,7 +317,8 @@ int main(int argc, char** argv) {
       std::printf("\n| range m | gain | zero probability |\n|---|---|---|\n");
       for (const RemissionRangeRow& r : sensor.remission_by_range) std::printf("| %.1f | %.3f | %.3f |\n", r.range, r.gain, r.zero);
     }
-    std::printf("\nlost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run%s\n", real_runs.runs,
+    std::printf("\nremission of consecutive firings alternates by a factor e^+-%.3f (remission_parity)\n", sensor.remission_parity);
+    std::printf("lost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run%s\n", real_runs.runs,
                 real_runs.firings, real_runs.meanLength(), drop_runs ? " (drop_run_length)" : "");
     std::printf("wrote %s (%d real scans, remission transfer for %zu classes, remission by range in %zu rows)\n", out.c_str(),
                 fit.scans_used, transferred.size(), sensor.remission_by_range.size());

@@ -72,6 +72,7 @@ void writeSensorFields(std::ostream& out, const SensorParams& s) {
       << "\nsensor_mount_roll_deg " << s.mount_roll_deg << "\n";
   out << "sensor_range_noise_std " << s.range_noise_std << "\nsensor_dropout_rate " << s.dropout_rate << "\n";
   if (s.drop_run_length != 1.0) out << "sensor_drop_run_length " << s.drop_run_length << "\n";  // files before it: 1
+  if (s.remission_parity != 0.0) out << "sensor_remission_parity " << s.remission_parity << "\n";  // files before it: 0
   writeList(out, "sensor_beam_elevations_deg", s.beam_elevations_deg);
   std::vector<double> lasers, sector_drop;
   const std::size_t sectors = s.lasers.empty() ? 0 : s.lasers.front().sector_drop.size();
@@ -128,6 +129,7 @@ SensorParams readSensorFields(const std::map<std::string, std::string>& f, const
     s.range_noise_std = number(f, "sensor_range_noise_std", source);
     s.dropout_rate = number(f, "sensor_dropout_rate", source);
     if (f.count("sensor_drop_run_length")) s.drop_run_length = number(f, "sensor_drop_run_length", source);
+    if (f.count("sensor_remission_parity")) s.remission_parity = number(f, "sensor_remission_parity", source);
     s.beam_elevations_deg = parseList(field(f, "sensor_beam_elevations_deg", source), "sensor_beam_elevations_deg", source);
     const std::vector<double> lasers = parseList(field(f, "sensor_lasers", source), "sensor_lasers", source);
     if (lasers.size() % kLaserFields != 0)

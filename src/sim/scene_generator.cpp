@@ -107,6 +107,7 @@ void SceneParams::validate() const {
   check(vehicle_remission_speckle >= 0.0 && vehicle_remission_speckle <= 1.0, "vehicle_remission_speckle must be in [0, 1]");
   check(cycle_remission_speckle >= 0.0 && cycle_remission_speckle <= 1.0, "cycle_remission_speckle must be in [0, 1]");
   check(person_remission_speckle >= 0.0 && person_remission_speckle <= 1.0, "person_remission_speckle must be in [0, 1]");
+  check(remission_speckle_scale >= 0.0 && remission_speckle_scale <= 2.0, "remission_speckle_scale must be in [0, 2]");
   check(extent >= 20.0 && extent <= 1000.0, "extent must be in [20, 1000] metres");
 }
 
@@ -162,6 +163,11 @@ Scene generateScene(const SceneParams& params, std::uint64_t seed, double ego_sp
       }
     });
   for (MovingThing& thing : scene.moving) thing.mesh.editTags(speckle_things);
+  if (params.remission_speckle_scale != 1.0) {
+    const auto scale = [&params](SurfaceTag& t) { t.speckle *= static_cast<float>(params.remission_speckle_scale); };
+    scene.static_mesh.editTags(scale);
+    for (MovingThing& thing : scene.moving) thing.mesh.editTags(scale);
+  }
   scene.stuff_texture = static_cast<float>(params.stuff_remission_texture);
   scene.stuff_texture_scale = static_cast<float>(params.stuff_remission_texture_scale);
   scene.texture_seed = mix64(seed ^ 0x7E47A5EDull);

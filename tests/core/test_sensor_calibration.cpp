@@ -145,6 +145,7 @@ TEST(SensorCalibration, BadFittedFilesAreRefusedNamingTheFile) {
   refused("remission_by_range:\n  - [30, .nan, 0.1]\n", "gain must be within");
   refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 0.1]\nlaser_remission_gain: [1.0, 1.1]\n", "one value per laser");
   refused("height: 1\nlasers:\n  - [1.0, 0.1, 0, 0, 2000, 0.1]\nlaser_remission_gain: [0]\n", "remission gain");
+  refused("remission_parity: -0.1\n", "remission_parity");
   refused("drop_run_length: 0.5\n", "drop_run_length");
   refused("drop_run_length: .nan\n", "drop_run_length");
 }
@@ -157,9 +158,12 @@ TEST(SensorCalibration, DropRunLengthIsWrittenOnlyWhenSetAndReadsBack) {
   std::ifstream plain(dir.file("plain.yaml"));
   const std::string text((std::istreambuf_iterator<char>(plain)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text.find("drop_run_length"), std::string::npos);  // files of sensors without runs stay as they were
+  EXPECT_EQ(text.find("remission_parity"), std::string::npos);
   s.drop_run_length = 8.5;
+  s.remission_parity = 0.1;
   writeSensorFile(dir.file("runs.yaml"), s);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 8.5);
+  EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).remission_parity, 0.1);
 }
 
 TEST(SensorCalibration, LaserRemissionGainsReadBackAndAreWrittenOnlyWhenSet) {
@@ -195,6 +199,31 @@ TEST(SensorCalibration, FitRecoversTheLasersRemissionGainsFromTheReturnsAlone) {
   const double mean = std::pow(gain[0] * gain[1] * gain[2] * gain[3], 0.25);
   for (int l = 0; l < 4; ++l) EXPECT_NEAR(fitted[l], gain[l] / mean, 0.01) << l;
   EXPECT_THROW(fitLaserRemissionGains({Cloud()}, 4), Error);
+}
+
+TEST(SensorCalibration, FitRecoversTheAlternationOfConsecutiveFirings) {
+  // Two lasers sweep a wall 10 m away whose brightness varies slowly along it; odd firings
+  // return e^0.1 brighter than the wall, even ones e^-0.1 darker, with a little noise.
+  const int firings = 2000;
+  std::vector<LaserGeometry> lasers(2);
+  for (auto& l : lasers) l.firings = firings;
+  const auto sweep = [&](double parity) {
+    Cloud cloud;
+    for (int l = 0; l < 2; ++l)
+      for (int k = 0; k < firings; ++k) {
+        const double yaw = std::remainder((k + 0.5) * 2.0 * M_PI / firings, 2.0 * M_PI);
+        const double el = (1.0 - 0.4 * l) * M_PI / 180.0, range = 10.0;
+        const double albedo = 0.3 + 0.1 * std::sin(7.0 * yaw);
+        const double noise = 1.0 + 0.05 * std::sin(12345.678 * (k + 1) * (l + 1));  // deterministic, uncorrelated
+        cloud.push_back(pcl::PointXYZI(static_cast<float>(range * std::cos(el) * std::cos(yaw)),
+                                       static_cast<float>(range * std::cos(el) * std::sin(yaw)), static_cast<float>(range * std::sin(el)),
+                                       static_cast<float>(albedo * noise * std::exp(k % 2 ? parity : -parity))));
+      }
+    return cloud;
+  };
+  EXPECT_NEAR(fitRemissionParity({sweep(0.1)}, lasers), 0.1, 0.01);
+  EXPECT_LT(fitRemissionParity({sweep(0.0)}, lasers), 0.01);
+  EXPECT_EQ(fitRemissionParity({Cloud()}, lasers), 0.0);
 }
 
 TEST(SensorCalibration, FitRecoversTheLasersOfASyntheticSweep) {

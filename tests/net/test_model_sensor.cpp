@@ -32,6 +32,7 @@ SensorParams fittedSensor() {
   s.range_noise_std = 0.015;
   s.dropout_rate = 0.011;
   s.drop_run_length = 8.7;
+  s.remission_parity = 0.097;
   s.intensity_scale = 0.5;
   for (int i = 0; i < s.height; ++i) {
     LaserGeometry l;
@@ -65,6 +66,7 @@ void expectSameSensor(const SensorParams& a, const SensorParams& b) {
   EXPECT_EQ(a.range_noise_std, b.range_noise_std);
   EXPECT_EQ(a.dropout_rate, b.dropout_rate);
   EXPECT_EQ(a.drop_run_length, b.drop_run_length);
+  EXPECT_EQ(a.remission_parity, b.remission_parity);
   EXPECT_EQ(a.intensity_scale, b.intensity_scale);
   EXPECT_EQ(a.beam_elevations_deg, b.beam_elevations_deg);
   ASSERT_EQ(a.lasers.size(), b.lasers.size());

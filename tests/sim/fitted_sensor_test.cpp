@@ -108,6 +108,30 @@ TEST(FittedSensor, ALasersRemissionGainScalesItsReturnsOnly) {
   EXPECT_GT(scaled, 500u);
 }
 
+TEST(FittedSensor, ConsecutiveFiringsAlternateInRemissionByTheParity) {
+  SensorParams sensor = fittedSensor();
+  const SimulatedScan plain = Simulator(paramsWith(sensor)).scan(5);
+  sensor.remission_parity = 0.1;
+  const SimulatedScan alternating = Simulator(paramsWith(sensor)).scan(5);
+  ASSERT_EQ(plain.cloud.size(), alternating.cloud.size());
+  // Per point the ratio is e^0.1 or e^-0.1 (rounded to 0.01 steps); both come up about equally.
+  std::size_t up = 0, down = 0;
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i) {
+    ASSERT_EQ(plain.cloud[i].getVector3fMap(), alternating.cloud[i].getVector3fMap()) << i;
+    const float a = plain.cloud[i].intensity, b = alternating.cloud[i].intensity;
+    if (a < 0.2f || a > 0.8f) continue;
+    if (std::abs(b - a * std::exp(0.1f)) < 0.011f) ++up;
+    else if (std::abs(b - a * std::exp(-0.1f)) < 0.011f) ++down;
+    else ADD_FAILURE() << "point " << i << ": " << a << " -> " << b;
+  }
+  EXPECT_GT(up, 1000u);
+  EXPECT_NEAR(static_cast<double>(up) / static_cast<double>(up + down), 0.5, 0.05);
+  // The fit reads it back from the scans.
+  std::vector<Cloud> scans{alternating.cloud};
+  EXPECT_GT(fitRemissionParity(scans, sensor.lasers), 0.07);
+  EXPECT_LT(fitRemissionParity({plain.cloud}, sensor.lasers), 0.03);
+}
+
 TEST(FittedSensor, RemissionTransferReshapesAClassOnly) {
   SensorParams sensor = fittedSensor();
   // A scan with parked cars in view.

@@ -101,6 +101,10 @@ struct SceneParams {
   double vehicle_remission_speckle = 0.12;
   double cycle_remission_speckle = 0.22;
   double person_remission_speckle = 0.31;
+  /// Scales every surface's per-return remission noise above (stuff and things): the knobs
+  /// were set against the real neighbour correlation at 2048 columns, where the real sensor's
+  /// alternating firings (SensorParams::remission_parity) lower it. 1 gives the scans before.
+  double remission_speckle_scale = 1.0;
   /// The speckle of a thing of raw class `semantic` (moving ids included).
   double thingSpeckle(std::uint16_t semantic) const;
   /// The speckle of a stuff surface of class `semantic` that is not foliage or grass:

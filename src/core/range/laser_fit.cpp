@@ -190,4 +190,44 @@ std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int 
   return gains;
 }
 
+double fitRemissionParity(const std::vector<Cloud>& scans, const std::vector<LaserGeometry>& lasers) {
+  double alternating = 0.0, plain = 0.0;
+  std::size_t windows = 0;
+  std::vector<double> segment;  // log remission of consecutive returns on one surface
+  const auto add = [&]() {
+    for (std::size_t j = 0; j + 4 < segment.size(); ++j) {
+      const double* x = segment.data() + j;
+      alternating += std::pow(x[1] - 0.5 * (x[0] + x[2]), 2);
+      plain += std::pow(x[2] - 0.5 * (x[0] + x[4]), 2);
+      ++windows;
+    }
+    segment.clear();
+  };
+  for (const Cloud& cloud : scans) {
+    const std::vector<LaserRun> runs = splitLaserRuns(cloud);
+    if (runs.size() != lasers.size()) continue;
+    for (std::size_t l = 0; l < runs.size(); ++l) {
+      if (lasers[l].firings <= 0) continue;
+      const double step = 2.0 * M_PI / lasers[l].firings;
+      double previous_yaw = 0.0, previous_range = 0.0;
+      for (std::size_t i = runs[l].begin; i < runs[l].end; ++i) {
+        const auto& p = cloud[i];
+        const double range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), yaw = std::atan2(p.y, p.x);
+        const bool usable = std::isfinite(range) && range > 0.5 && range < 30.0 && p.intensity > 0.02f;
+        double d = yaw - previous_yaw;
+        if (d < -M_PI) d += 2.0 * M_PI;
+        const bool next = i > runs[l].begin && std::abs(d / step - 1.0) < 0.3 &&
+                          std::abs(range - previous_range) < 0.01 * range;
+        if (!(usable && next)) add();
+        if (usable) segment.push_back(std::log(static_cast<double>(p.intensity)));
+        previous_yaw = yaw;
+        previous_range = range;
+      }
+      add();
+    }
+  }
+  if (windows == 0) return 0.0;
+  return std::sqrt(std::max(0.0, (alternating - plain) / static_cast<double>(windows) / 4.0));
+}
+
 }  // namespace pcl_smac

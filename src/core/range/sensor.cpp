@@ -112,6 +112,7 @@ SensorParams SensorParams::load(const std::string& path) {
     get("range_noise_std", s.range_noise_std);
     get("dropout_rate", s.dropout_rate);
     get("drop_run_length", s.drop_run_length);
+    get("remission_parity", s.remission_parity);
     get("intensity_scale", s.intensity_scale);
     readSensorCalibration(root, s);
   } catch (const YAML::Exception& e) {
@@ -164,6 +165,7 @@ void SensorParams::validate() const {
     throw Error("sensor noise parameters out of range");
   if (!(drop_run_length >= 1.0 && drop_run_length <= 10000.0))
     throw Error("sensor drop_run_length must be within [1, 10000] firings");
+  if (!(remission_parity >= 0.0 && remission_parity <= 1.0)) throw Error("sensor remission_parity must be within [0, 1]");
   for (double e : beam_elevations_deg)
     if (!std::isfinite(e)) throw Error("sensor beam elevations must be finite");
   validateSensorCalibration(*this);

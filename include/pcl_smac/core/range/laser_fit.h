@@ -40,6 +40,16 @@ LaserFit fitLasers(const std::vector<Cloud>& scans, int lasers, const std::vecto
 /// out; a pair without such returns counts as equal. Throws pcl_smac::Error when no scan splits.
 std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int lasers, double max_azimuth = 0.0025);
 
+/// Log amplitude a of the alternation of remission between consecutive firings of a laser
+/// (odd firings e^a, even e^-a brighter than their surface), from scans stored in laser order,
+/// no labels needed. Over every five consecutive returns x0..x4 of one laser, one firing apart
+/// (`lasers` gives each laser's firings per turn), from one surface (ranges within 1 %, nearer
+/// than 30 m, remission above 0.02), with x the log remission: (x1 - (x0 + x2) / 2)^2 holds
+/// 4 a^2 plus the noise, (x2 - (x0 + x4) / 2)^2 the noise alone, so a = sqrt(mean difference / 4)
+/// (0 where it is negative). Scans that do not split into as many runs as `lasers` are left out;
+/// 0 when no window is found.
+double fitRemissionParity(const std::vector<Cloud>& scans, const std::vector<LaserGeometry>& lasers);
+
 /// Azimuth sector (0 .. sectors - 1, counted from azimuth -pi) of a point.
 int sectorOf(const pcl::PointXYZI& p, int sectors);
 

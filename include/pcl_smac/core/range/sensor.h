@@ -88,6 +88,10 @@ struct SensorParams {
   /// rates (dropout_rate, each laser's drop) are kept, but lost returns come in runs, as a
   /// real sensor's do, instead of ray by ray. 1: each ray is drawn alone.
   double drop_run_length = 1.0;
+  /// Log amplitude of the alternation of remission between consecutive firings of a laser
+  /// (simulator): odd firings' raw remission times exp(+a), even firings' times exp(-a), before
+  /// the transfer. A real HDL-64E's consecutive returns alternate so (smac_fit_sensor); 0: none.
+  double remission_parity = 0.0;
   double intensity_scale = 1.0;   ///< Multiplies stored intensity to get remission in [0,1].
   /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
   std::vector<LaserGeometry> lasers;
@@ -133,7 +137,7 @@ struct SensorParams {
   static constexpr long long kMaxImagePixels = 1LL << 24;
   /// Throws pcl_smac::Error when a field is out of range (non-positive size, more than
   /// kMaxImagePixels pixels, empty fov, fewer fitted lasers than image rows, a laser, a
-  /// remission transfer or a remission-by-range row out of range, a drop run length below 1, a laser remission gain outside (0, 10]).
+  /// remission transfer or a remission-by-range row out of range, a drop run length below 1, a remission parity outside [0, 1], a laser remission gain outside (0, 10]).
   void validate() const;
 };
 
