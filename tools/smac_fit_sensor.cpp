@@ -5,7 +5,8 @@
 // against simulated scans of the fitted geometry. With labelled frames, also the per-class
 // remission transfer that maps the simulator's remission distribution onto the real one, and
 // with --remission-by-range the remission's fall-off with range. Always the lasers' relative
-// remission gains and the alternation of consecutive firings; with --drop-runs the lost returns drawn in runs of the measured length.
+// remission gains; with --parity the alternation of consecutive firings, with --drop-runs the
+// lost returns drawn in runs of the measured length.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -133,7 +134,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> scan_roots, labelled_roots;
     std::string out, base_name, name;
     int sim_scans = 20, max_scans = 0;
-    bool by_range = false, drop_runs = false;
+    bool by_range = false, drop_runs = false, parity = false;
     po::options_description opts("Usage: smac_fit_sensor --scans ROOT [--scans ROOT ...] [--labelled ROOT ...] --out FILE.yaml");
     opts.add_options()("help,h", "show this help")
         ("scans", po::value(&scan_roots)->multitoken(),
@@ -150,6 +151,8 @@ int main(int argc, char** argv) {
         ("drop-runs", po::bool_switch(&drop_runs),
          "let the simulator lose returns in runs of the mean length measured on the real lasers (drop_run_length), "
          "instead of ray by ray; the rates stay the same")
+        ("parity", po::bool_switch(&parity),
+         "also fit the alternation of remission between consecutive firings of a laser (remission_parity)")
         ("out", po::value(&out), "sensor YAML to write");
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;
@@ -201,7 +204,8 @@ int main(int argc, char** argv) {
     const std::vector<double> gains = fitLaserRemissionGains(clouds, sensor.height);
     for (std::size_t l = 0; l < sensor.lasers.size(); ++l) sensor.lasers[l].remission_gain = std::round(gains[l] * 1000.0) / 1000.0;
     // And how consecutive firings of a laser alternate in remission.
-    sensor.remission_parity = std::round(fitRemissionParity(clouds, fit.lasers) * 1000.0) / 1000.0;
+    const double fitted_parity = std::round(fitRemissionParity(clouds, fit.lasers) * 1000.0) / 1000.0;
+    sensor.remission_parity = parity ? fitted_parity : 0.0;
     // How the real returns go missing: the mean length of the runs of lost returns between two
     // returns of one surface, along each laser (with --drop-runs the simulator draws its drop in
     // such runs; docs/simulator.md, "Measured: lost returns in runs").
@@ -317,7 +321,8 @@ int main(int argc, char** argv) {
       std::printf("\n| range m | gain | zero probability |\n|---|---|---|\n");
       for (const RemissionRangeRow& r : sensor.remission_by_range) std::printf("| %.1f | %.3f | %.3f |\n", r.range, r.gain, r.zero);
     }
-    std::printf("\nremission of consecutive firings alternates by a factor e^+-%.3f (remission_parity)\n", sensor.remission_parity);
+    std::printf("\nremission of consecutive firings alternates by a factor e^+-%.3f%s\n", fitted_parity,
+                parity ? " (remission_parity)" : "");
     std::printf("lost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run%s\n", real_runs.runs,
                 real_runs.firings, real_runs.meanLength(), drop_runs ? " (drop_run_length)" : "");
     std::printf("wrote %s (%d real scans, remission transfer for %zu classes, remission by range in %zu rows)\n", out.c_str(),

@@ -46,10 +46,16 @@ TEST(SmacFitSensor, RecoversTheSensorOfSimulatedScans) {
   EXPECT_FALSE(s.remission_transfer.empty());
   EXPECT_TRUE(s.remission_by_range.empty());  // only with --remission-by-range
   EXPECT_EQ(s.drop_run_length, 1.0);           // only with --drop-runs
-  const auto runs = runTool("smac_fit_sensor", {"--scans", dir.file("sim"), "--sim-scans", "1", "--drop-runs", "--out",
-                                                dir.file("runs.yaml")});
+  EXPECT_EQ(s.remission_parity, 0.0);          // only with --parity
+  // The shipped sensor's lasers differ in sensitivity: the fit reads their gains back.
+  double agree = 0.0;
+  for (std::size_t l = 0; l < 64; ++l) agree += (s.lasers[l].remission_gain > 1.0) == (truth.lasers[l].remission_gain > 1.0);
+  EXPECT_GT(agree, 52.0);
+  const auto runs = runTool("smac_fit_sensor", {"--scans", dir.file("sim"), "--sim-scans", "1", "--drop-runs", "--parity",
+                                                "--out", dir.file("runs.yaml")});
   ASSERT_EQ(runs.exit_code, 0) << runs.output;
   EXPECT_GT(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 1.0);
+  EXPECT_NE(runs.output.find("(remission_parity)"), std::string::npos) << runs.output;
   EXPECT_NE(runs.output.find("returns per run (drop_run_length)"), std::string::npos) << runs.output;
   // The fitted file drives the simulator.
   const auto again = runTool("smac_simulate", {"--out", dir.file("sim2"), "--sequences", "00", "--scans", "1", "--seed",
