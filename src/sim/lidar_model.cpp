@@ -209,13 +209,13 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
   // A ray's random draws are hashes of its index, so whether its return is dropped (the
   // sensor's dropout and the laser's own rate) is known before it is cast: such rays are not
   // cast at all, which gives the same scan as casting them and dropping the return.
-  const auto dropDraw = [&](const Firing& fire) {
-    return static_cast<float>(mix64(RayRandom(key, fire.index).h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f);
+  const auto dropDraw = [](const RayRandom& rnd) {
+    return static_cast<float>(mix64(rnd.h[2] ^ 0x3C3C3C3C3C3C3C3Cull) & 0xFFFFu) * (1.0f / 65536.0f);
   };
   const auto dropped = [&](const Firing& fire) {
     const RayRandom rnd(key, fire.index);
     if (rnd.uniform(0, 0) < sensor.dropout_rate) return true;
-    return fire.drop_rate > 0.0f && dropDraw(fire) < fire.drop_rate;
+    return fire.drop_rate > 0.0f && dropDraw(rnd) < fire.drop_rate;
   };
   std::vector<std::uint32_t> cast_order;
   cast_order.reserve(firings.size());
@@ -233,7 +233,7 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
     for (std::size_t f = 0; f < firings.size(); ++f) {
       const Firing& fire = firings[f];
       const double p = 1.0 - (1.0 - sensor.dropout_rate) * (1.0 - static_cast<double>(fire.drop_rate));
-      const double u = dropDraw(fire);
+      const double u = dropDraw(RayRandom(key, fire.index));
       if (fire.laser != laser) {  // each laser starts in its stationary state
         laser = fire.laser;
         in_run = u < p;

@@ -171,9 +171,9 @@ std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int 
       for (const Return& a : by_laser[l]) {
         const auto it = std::lower_bound(below.begin(), below.end(), a.yaw,
                                          [](const Return& r, float yaw) { return r.yaw < yaw; });
-        const Return* best = nullptr;
-        for (auto j = it == below.begin() ? it : it - 1; j != below.end() && j <= it; ++j)
-          if (!best || std::abs(j->yaw - a.yaw) < std::abs(best->yaw - a.yaw)) best = &*j;
+        // The nearer in azimuth of the returns either side of a's azimuth.
+        const Return* best = it != below.end() ? &*it : nullptr;
+        if (it != below.begin() && (!best || a.yaw - (it - 1)->yaw <= best->yaw - a.yaw)) best = &*(it - 1);
         if (best && std::abs(best->yaw - a.yaw) < max_azimuth && std::abs(best->range - a.range) < 0.03f * a.range)
           log_ratio[l].push_back(std::log(static_cast<double>(a.remission) / best->remission));
       }
