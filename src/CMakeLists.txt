@@ -63,8 +63,11 @@ if(PCL_SMAC_WITH_SIM)
       sim/scene_generator.cpp sim/scene_layout.cpp sim/occupancy_map.cpp sim/terrain_profile.cpp
       sim/streets.cpp sim/frontage.cpp sim/vegetation.cpp sim/street_furniture.cpp
       sim/vehicles.cpp sim/pedestrians.cpp
+      sim/scene_file.cpp
     PUBLIC_LIBS pcl_smac_core
-    PRIVATE_LIBS embree TBB::tbb)
+    PRIVATE_LIBS embree TBB::tbb yaml-cpp)
+  # Scene files are read through the core's YAML access (core/io/yaml_fields.h).
+  target_include_directories(pcl_smac_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 if(PCL_SMAC_WITH_NET)

@@ -18,6 +18,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
@@ -132,7 +133,7 @@ std::vector<RemissionRangeRow> fitRemissionByRange(const RangeRemission& real, c
 int main(int argc, char** argv) {
   return tools::runTool("smac_fit_sensor", [&]() {
     std::vector<std::string> scan_roots, labelled_roots;
-    std::string out, base_name, name;
+    std::string out, base_name, name, scene_path;
     int sim_scans = 20, max_scans = 0;
     bool by_range = false, drop_runs = false, parity = false;
     po::options_description opts("Usage: smac_fit_sensor --scans ROOT [--scans ROOT ...] [--labelled ROOT ...] --out FILE.yaml");
@@ -154,9 +155,11 @@ int main(int argc, char** argv) {
         ("parity", po::bool_switch(&parity),
          "also fit the alternation of remission between consecutive firings of a laser (remission_parity)")
         ("out", po::value(&out), "sensor YAML to write");
+    tools::addSceneOption(opts, scene_path);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;
     if (out.empty()) throw tools::UsageError{"need --out FILE.yaml"};
+    const sim::SceneParams scene = tools::sceneFromOption(scene_path);
     if (scan_roots.empty() && labelled_roots.empty()) throw tools::UsageError{"need --scans ROOT or --labelled ROOT"};
     if (sim_scans < 1) throw tools::UsageError{"--sim-scans must be at least 1"};
     if (by_range && labelled_roots.empty()) throw tools::UsageError{"--remission-by-range needs --labelled ROOT"};
@@ -222,6 +225,7 @@ int main(int argc, char** argv) {
     // calibrate the drop against.
     sim::SimulatorParams sp;
     sp.sensor = sensor;
+    sp.scene = scene;  // the scenes the drop and the transfer are fitted against
     sp.deskew = true;
     std::vector<double> sim_points(fit.lasers.size(), 0.0);
     std::vector<std::vector<double>> sim_sectors(fit.lasers.size(), std::vector<double>(kSectors, 0.0));

@@ -12,6 +12,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/read_file.h"
 #include "pcl_smac/core/io/dataset.h"
@@ -62,7 +63,7 @@ void printConfusion(const ClassConfig& classes, const PanopticEvaluator& evaluat
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_score_model", [&]() {
-    std::string model, params_file, sim_sensor;
+    std::string model, params_file, sim_sensor, scene_path;
     std::vector<std::string> kitti;
     int sim_scans = 0, threads = 2;
     unsigned long long seed0 = 2000000000ULL;
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
         ("confusion", po::bool_switch(&confusion), "also print, for each true class, the classes its points were predicted as")
         ("params", po::value(&params_file), "pipeline parameters YAML (PanopticParams keys), applied last")
         ("threads", po::value(&threads)->default_value(2), "LibTorch threads");
+    tools::addSceneOption(opts, scene_path);
     po::positional_options_description pos;
     pos.add("model", 1);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts, &pos);
@@ -115,6 +117,7 @@ int main(int argc, char** argv) {
 #ifdef PCL_SMAC_HAVE_SIM
       sim::SimulatorParams sp;
       sp.sensor = sim_sensor.empty() ? info.sensor : SensorParams::fromNameOrFile(sim_sensor);
+      sp.scene = tools::sceneFromOption(scene_path);
       sp.deskew = !sp.sensor.lasers.empty();  // a fitted sensor: simulated like SemanticKITTI's scans
       const sim::Simulator simulator(sp);
       PanopticEvaluator evaluator(classes);

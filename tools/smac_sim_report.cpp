@@ -17,6 +17,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/atomic_file.h"
 #include "pcl_smac/core/io/dataset.h"
@@ -277,7 +278,7 @@ void writeRangeImages(const std::string& path, const sim::RangeImageStatistics& 
 int main(int argc, char** argv) {
   return tools::runTool("smac_sim_report", [&]() {
     std::vector<std::string> real_roots;
-    std::string sensor_name, projection_name, out, png;
+    std::string sensor_name, projection_name, scene_path, out, png;
     int scans = 100, threads = 0;
     std::uint64_t seed = 1;
     po::options_description opts("Usage: smac_sim_report [options]");
@@ -291,6 +292,7 @@ int main(int argc, char** argv) {
         ("threads", po::value(&threads)->default_value(0), "worker threads (0: all cores)")
         ("png", po::value(&png), "write a real (top) and a simulated (bottom) range image to this PNG")
         ("out", po::value(&out), "also write the Markdown report to this file");
+    tools::addSceneOption(opts, scene_path);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
     if (scans < 1) throw tools::UsageError{"--scans must be at least 1"};
@@ -319,6 +321,7 @@ int main(int argc, char** argv) {
       }
     sim::SimulatorParams params;
     params.sensor = sensor;
+    params.scene = tools::sceneFromOption(scene_path);
     params.deskew = !sensor.lasers.empty();  // a fitted sensor is simulated like SemanticKITTI's scans, as in training
     const sim::Simulator simulator(params);
     std::vector<sim::SimulatedScan> results(static_cast<std::size_t>(scans));

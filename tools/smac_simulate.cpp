@@ -17,6 +17,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/atomic_file.h"
 #include "pcl_smac/core/io/dataset.h"
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
     // Every scan allocates and frees megabytes (rays, meshes, BVH, cloud): keep them for the
     // next scan instead of faulting fresh pages in (docs/simulator.md, "Speed").
     keepFreedMemoryForReuse();
-    std::string out, sequences_text, sensor_name, mode;
+    std::string out, sequences_text, sensor_name, scene_path, mode;
     int scans = 0, threads = 0;
     std::uint64_t seed = 7;
     bool pcd = false;
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
         ("deskew", po::bool_switch(), "rolling shutter, then every point in the frame at the sweep's start (SemanticKITTI)")
         ("pcd", po::bool_switch(&pcd), "also write pcd/NNNNNN.pcd (PointXYZI, binary compressed)")
         ("threads", po::value(&threads)->default_value(0), "worker threads (0: all cores)");
+    tools::addSceneOption(opts, scene_path);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
     if (out.empty()) throw tools::UsageError{"--out DIR is required"};
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
 
     sim::SimulatorParams params;
     params.sensor = SensorParams::fromNameOrFile(sensor_name);
+    params.scene = tools::sceneFromOption(scene_path);
     params.rolling_shutter = (*vm)["rolling-shutter"].as<bool>();
     params.deskew = (*vm)["deskew"].as<bool>();
     const sim::Simulator simulator(params);
@@ -109,6 +112,7 @@ int main(int argc, char** argv) {
     manifest << "generator: smac_simulate\nseed: " << seed << "\nsensor: " << params.sensor.name << "\nmode: " << mode
              << "\nrolling_shutter: " << (params.rolling_shutter ? "true" : "false")
              << "\ndeskew: " << (params.deskew ? "true" : "false") << "\n";
+    if (!scene_path.empty()) manifest << "scene: " << scene_path << "\n";
     // A drive's scene depends on its length; independent scans do not (more can be added later).
     if (drive) manifest << "scans: " << scans << "\n";
     const std::string manifest_path = (fs::path(out) / "simulation.yaml").string();
@@ -118,7 +122,7 @@ int main(int argc, char** argv) {
       old << in.rdbuf();
       if (old.str() != manifest.str())
         throw fileError(manifest_path, "the output holds scans made with other settings; use another --out or the same "
-                                       "--seed/--sensor/--mode (and --scans for a drive) to resume");
+                                       "--seed/--sensor/--scene/--mode (and --scans for a drive) to resume");
     } else {
       writeFileAtomic(manifest_path, manifest.str().data(), manifest.str().size());
     }

@@ -20,6 +20,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/atomic_file.h"
 #include "pcl_smac/core/io/data_paths.h"
@@ -157,7 +158,7 @@ std::string fmt(const char* f, double v) {
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_swap_channels", [&]() {
-    std::string model, sensor_name, swaps_text, out;
+    std::string model, sensor_name, scene_path, swaps_text, out;
     std::vector<std::string> real_roots;
     int sim_scans = 20, threads = 1, max_frames = 0;
     std::uint64_t sim_seed = 1, seed = 1;
@@ -174,6 +175,7 @@ int main(int argc, char** argv) {
         ("max-frames", po::value(&max_frames)->default_value(0), "score at most this many labelled frames (0: all)")
         ("threads", po::value(&threads)->default_value(1), "LibTorch threads")
         ("out", po::value(&out), "also write the Markdown table to this file");
+    tools::addSceneOption(opts, scene_path);
     po::positional_options_description pos;
     pos.add("model", 1);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts, &pos);
@@ -235,6 +237,7 @@ int main(int argc, char** argv) {
     ref.scale = info.sensor.intensity_scale;
     sim::SimulatorParams sp;
     sp.sensor = SensorParams::fromNameOrFile(sensor_name);
+    sp.scene = tools::sceneFromOption(scene_path);
     sp.deskew = !sp.sensor.lasers.empty();  // as in training
     const sim::Simulator simulator(sp);
     sim::RangeImageStatistics sim_stats(info.sensor);

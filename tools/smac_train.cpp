@@ -17,6 +17,7 @@
 #include "common/group_options.h"
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/read_file.h"
 #include "pcl_smac/core/io/atomic_file.h"
@@ -76,7 +77,7 @@ std::shared_ptr<net::ProcessGroup> joinGroup(const tools::GroupOptions& g) {
 int main(int argc, char** argv) {
   return tools::runTool("smac_train", [&]() {
     net::TrainOptions o;
-    std::string out, kitti, preset, shape, sensor_name, config_path, real_dir, init, precision;
+    std::string out, kitti, preset, shape, sensor_name, scene_path, config_path, real_dir, init, precision;
     std::vector<std::string> finetune;
     int val_scans = 20, width = 0;
     double sim_share = 0.5;
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
         ("val-scans", po::value(&val_scans)->default_value(20), "held-out scans for validation")
         ("log-every", po::value(&o.log_every)->default_value(10), "steps per CSV row")
         ("real", po::value(&real_dir), "SemanticKITTI root of real frames scored at the end (e.g. ../shared/data/semantickitti)");
+    tools::addSceneOption(opts, scene_path);
     tools::GroupOptions group;
     tools::addGroupOptions(opts, group, true);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
@@ -166,7 +168,15 @@ int main(int argc, char** argv) {
     std::vector<net::LabeledScan> validation;
     sim::SimulatorParams sp;
     sp.sensor = o.sensor;
+    sp.scene = tools::sceneFromOption(scene_path);
     sp.deskew = !o.sensor.lasers.empty();  // a fitted sensor is simulated like SemanticKITTI's deskewed scans
+    if (!scene_path.empty()) {
+      // Every knob of the run's scenes, kept with the run (the file named may change later).
+      o.notes["scene"] = scene_path;
+      std::filesystem::create_directories(out);
+      sim::writeSceneFile((std::filesystem::path(out) / "scene.yaml").string(), sp.scene,
+                          {"scene knobs of this run (smac_train --scene " + scene_path + ")"});
+    }
     const sim::DomainRandomization dr = randomize ? sim::DomainRandomization{} : sim::DomainRandomization::none();
     if (!kitti.empty()) {
       const auto frames = tools::splitFrames(kitti, classes.split("train"));

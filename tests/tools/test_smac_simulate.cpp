@@ -137,3 +137,25 @@ TEST(SmacSimulate, KilledRunLeavesOnlyWholeScansAndResumes) {
   EXPECT_EQ(SemanticKittiDataset(out).scanNames(0).size(), 200u);
   EXPECT_EQ(temporaries(out), 0u);
 }
+
+TEST(SmacSimulate, ASceneFileSetsTheKnobsAndABadOneIsRefusedByName) {
+  ScratchDir dir;
+  const std::string scene = dir.file("empty_streets.yaml");
+  std::ofstream(scene) << "thing_density: 0\n";
+  const std::string out = dir.file("sim");
+  auto r = runTool("smac_simulate", {"--out", out, "--scans", "1", "--seed", "5", "--threads", "1", "--scene", scene});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const SemanticKittiDataset dataset(out);
+  const auto labels = readLabels(dataset.labelPath(0, "000000"));
+  ASSERT_GT(labels.size(), 100000u);
+  for (const std::uint32_t l : labels) ASSERT_EQ(l >> 16, 0u) << "a thing in a scene without things";
+  EXPECT_NE(bytes(out + "/simulation.yaml").find("scene: " + scene), std::string::npos);
+
+  const std::string typo = dir.file("typo.yaml");
+  std::ofstream(typo) << "thing_densty: 0\n";
+  const std::string out2 = dir.file("sim2");
+  r = runTool("smac_simulate", {"--out", out2, "--scans", "1", "--scene", typo});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(typo + ": unknown scene knob 'thing_densty'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out2 + "/sequences/00/velodyne/000000.bin"));
+}

@@ -8,6 +8,7 @@
 /// and follow a lane or sidewalk at constant speed.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -18,7 +19,8 @@
 namespace pcl_smac::sim {
 
 /// Knobs of the scene model. Defaults are tuned so that simulated HDL-64E scans match the
-/// statistics of real SemanticKITTI scans (docs/simulator.md).
+/// statistics of real SemanticKITTI scans (docs/simulator.md). A new knob also goes into the
+/// table of scene files (src/sim/scene_file.cpp).
 struct SceneParams {
   double thing_density = 1.0;          ///< Scales the number of things (0 = empty streets).
   double crowdedness = 0.6;            ///< 0..1: tighter parked rows, bigger groups, more people near cars.
@@ -113,7 +115,16 @@ struct SceneParams {
   double stuffSpeckle(std::uint16_t semantic) const;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;
+  /// Loads a scene file: a YAML mapping of any knob above by its field name (numbers;
+  /// `backdrop` and `facade_relief` true or false); knobs it does not name keep their
+  /// defaults. Throws pcl_smac::Error naming the file and the key for an unknown key, a value
+  /// of the wrong type or a knob out of range.
+  static SceneParams load(const std::string& path);
 };
+
+/// Writes every knob of `params` as a scene file that SceneParams::load reads back to the
+/// same values (through a temporary file and a rename); `header` lines become comments first.
+void writeSceneFile(const std::string& path, const SceneParams& params, const std::vector<std::string>& header = {});
 
 /// A thing that moves along a road at constant speed; its mesh is in the object frame.
 struct MovingThing {
