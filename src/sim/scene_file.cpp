@@ -52,6 +52,7 @@ bool isKnob(const std::string& key) {
 
 SceneParams SceneParams::load(const std::string& path) {
   const YAML::Node doc = detail::loadYaml(readWholeFile(path, "scene file"), path);
+  if (doc.IsNull()) return SceneParams();  // empty or comments only: every knob at its default
   if (!doc.IsMap()) throw fileError(path, "scene file is not a YAML mapping");
   const detail::YamlMap root(doc, "", path);  // keys checked; lookups never throw
   for (const auto& e : root.entries())

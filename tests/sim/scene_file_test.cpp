@@ -31,6 +31,10 @@ TEST(SceneFile, KnobsNotNamedKeepTheirDefaults) {
   EXPECT_DOUBLE_EQ(p.grass_remission_speckle, defaults.grass_remission_speckle);
   EXPECT_DOUBLE_EQ(p.vegetation, defaults.vegetation);
   EXPECT_EQ(p.facade_relief, defaults.facade_relief);
+  // A file of comments alone is the defaults.
+  const SceneParams c = SceneParams::load(writeText(dir, "comments.yaml", "# nothing set\n"));
+  EXPECT_DOUBLE_EQ(c.foliage_remission_speckle, defaults.foliage_remission_speckle);
+  EXPECT_TRUE(c.backdrop);
 }
 
 TEST(SceneFile, WrittenKnobsReadBackToTheSameValues) {

@@ -117,8 +117,9 @@ struct SceneParams {
   void validate() const;
   /// Loads a scene file: a YAML mapping of any knob above by its field name (numbers;
   /// `backdrop` and `facade_relief` true or false); knobs it does not name keep their
-  /// defaults. Throws pcl_smac::Error naming the file and the key for an unknown key, a value
-  /// of the wrong type or a knob out of range.
+  /// defaults (an empty file, or one of comments alone, gives SceneParams()). Throws
+  /// pcl_smac::Error naming the file and the key for an unknown key, a value of the wrong
+  /// type or a knob out of range.
   static SceneParams load(const std::string& path);
 };
 
