@@ -261,11 +261,13 @@ int main(int argc, char** argv) {
         sector[k] = std::round(sector[k] * 1000.0) / 1000.0;
       }
     }
-    // Then scans of the final geometry and drop, with no transfer: the raw remission per
-    // class that the transfer starts from (the drop changes which returns remain).
+    // Then scans of the final geometry and drop, with no transfer and no alternation (which
+    // comes after the transfer): the raw remission per class that the transfer starts from
+    // (the drop changes which returns remain).
     ClassValues sim_remission;
     {
       sp.sensor = sensor;
+      sp.sensor.remission_parity = 0.0;
       const sim::Simulator simulator(sp);
       tools::ProgressBar bar("simulated scans (remission)", static_cast<std::size_t>(sim_scans), "scan");
       for (int k = 0; k < sim_scans; ++k) {
@@ -282,7 +284,7 @@ int main(int argc, char** argv) {
       if (real_values.size() < kMinClassPoints || sim_values == sim_remission.end() ||
           sim_values->second.size() < kMinClassPoints)
         continue;
-      sensor.remission_transfer[raw] = {quantiles(sim_values->second, kQuantiles), quantiles(real_values, kQuantiles)};
+      sensor.remission_transfer[raw] = fitRemissionTransfer(sim_values->second, real_values, kQuantiles, sensor.remission_parity);
       transferred.push_back(classes.rawName(static_cast<std::uint32_t>(raw)));
     }
     // Last, scans with the transfer: the remission by range that the labelled real frames add to it.

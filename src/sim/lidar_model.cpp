@@ -85,7 +85,8 @@ struct Firing {
   float drop_rate;            // the laser's own share of lost returns
   std::uint64_t index;        // key of its random draws
   std::uint32_t laser;        // the beam or laser that fires it
-  float remission_gain;       // the laser's sensitivity (with the firing's parity)
+  float remission_gain;       // the laser's sensitivity
+  float parity;               // the firing's alternation factor (SensorParams::remission_parity)
 };
 
 Eigen::Matrix3f mountRotation(const SensorParams& sensor) {
@@ -114,7 +115,7 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
         const float d = -0.8f * yaw_step * (static_cast<float>((mix64(key + i) & 0xFFFFu) * (1.0 / 65536.0)) - 0.5f);
         const float cy = cyaw - d * syaw, sy = syaw + d * cyaw;
         out.push_back({Eigen::Vector3f::Zero(), Eigen::Vector3f(ce * cy, ce * sy, se),
-                       static_cast<float>((c + 0.5) / width), 0.0f, i, static_cast<std::uint32_t>(b), parity[c % 2]});
+                       static_cast<float>((c + 0.5) / width), 0.0f, i, static_cast<std::uint32_t>(b), 1.0f, parity[c % 2]});
       }
     }
     return out;
@@ -152,7 +153,7 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
                      Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(yaw)),
                                      static_cast<float>(std::cos(el) * std::sin(yaw)), static_cast<float>(std::sin(el))),
                      static_cast<float>(turned), static_cast<float>(drop), i, static_cast<std::uint32_t>(b),
-                     static_cast<float>(l.remission_gain) * parity[c % 2]});
+                     static_cast<float>(l.remission_gain), parity[c % 2]});
     }
   }
   return out;
@@ -315,8 +316,11 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
         relative += scene.stuff_texture * detail::remissionTexture(at, scene.stuff_texture_scale, scene.texture_seed);
       }
       float remission = reflectivity * (1.0f + relative) + 0.01f * (2.0f * rnd.uniform(0, 3) - 1.0f);
-      remission *= fire.remission_gain;  // the laser's sensitivity and parity, before the transfer (fitted with them)
+      remission *= fire.remission_gain;  // the laser's sensitivity, before the transfer (fitted with it)
       remission = transfers.apply(tag.semantic, remission);
+      // The firing's parity where it was measured, on the real remission: after the transfer
+      // (one that stretches a class would amplify it).
+      remission *= fire.parity;
       if (!sensor.remission_by_range.empty()) {  // far returns darken and are stored as 0 (fitted)
         const RemissionRangeRow at = sensor.remissionAtRange(range);
         const float u_zero = static_cast<float>(mix64(rnd.h[0] ^ 0x2E40ull) & 0xFFFFu) * (1.0f / 65536.0f);

@@ -33,7 +33,8 @@ constexpr NumberKnob kNumberKnobs[] = {
     PCL_SMAC_KNOB(stuff_remission_speckle), PCL_SMAC_KNOB(foliage_remission_speckle),
     PCL_SMAC_KNOB(grass_remission_speckle), PCL_SMAC_KNOB(facade_remission_speckle),
     PCL_SMAC_KNOB(fence_remission_speckle), PCL_SMAC_KNOB(bark_remission_speckle),
-    PCL_SMAC_KNOB(pole_remission_speckle), PCL_SMAC_KNOB(vehicle_remission_speckle),
+    PCL_SMAC_KNOB(pole_remission_speckle), PCL_SMAC_KNOB(sidewalk_remission_speckle),
+    PCL_SMAC_KNOB(parking_remission_speckle), PCL_SMAC_KNOB(vehicle_remission_speckle),
     PCL_SMAC_KNOB(cycle_remission_speckle), PCL_SMAC_KNOB(person_remission_speckle),
     PCL_SMAC_KNOB(remission_speckle_scale),
 };

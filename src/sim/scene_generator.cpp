@@ -104,6 +104,8 @@ void SceneParams::validate() const {
   check(fence_remission_speckle >= 0.0 && fence_remission_speckle <= 1.0, "fence_remission_speckle must be in [0, 1]");
   check(bark_remission_speckle >= 0.0 && bark_remission_speckle <= 1.0, "bark_remission_speckle must be in [0, 1]");
   check(pole_remission_speckle >= 0.0 && pole_remission_speckle <= 1.0, "pole_remission_speckle must be in [0, 1]");
+  check(sidewalk_remission_speckle <= 1.0, "sidewalk_remission_speckle must be at most 1 (negative: the road's)");
+  check(parking_remission_speckle <= 1.0, "parking_remission_speckle must be at most 1 (negative: the road's)");
   check(vehicle_remission_speckle >= 0.0 && vehicle_remission_speckle <= 1.0, "vehicle_remission_speckle must be in [0, 1]");
   check(cycle_remission_speckle >= 0.0 && cycle_remission_speckle <= 1.0, "cycle_remission_speckle must be in [0, 1]");
   check(person_remission_speckle >= 0.0 && person_remission_speckle <= 1.0, "person_remission_speckle must be in [0, 1]");
@@ -130,6 +132,8 @@ double SceneParams::stuffSpeckle(std::uint16_t semantic) const {
   if (semantic == kFence) return fence_remission_speckle;
   if (semantic == kTrunk) return bark_remission_speckle;
   if (semantic == kPole) return pole_remission_speckle;
+  if (semantic == kSidewalk && sidewalk_remission_speckle >= 0.0) return sidewalk_remission_speckle;
+  if (semantic == kParking && parking_remission_speckle >= 0.0) return parking_remission_speckle;
   return stuff_remission_speckle;
 }
 

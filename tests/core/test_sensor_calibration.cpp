@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -265,4 +267,30 @@ TEST(SensorCalibration, QuantilesInterpolate) {
   EXPECT_EQ(quantiles({3.0, 1.0, 2.0}, 3), (std::vector<double>{1.0, 2.0, 3.0}));
   EXPECT_EQ(quantiles({0.0, 1.0}, 5), (std::vector<double>{0.0, 0.25, 0.5, 0.75, 1.0}));
   EXPECT_TRUE(quantiles({}, 5).empty());
+}
+
+TEST(SensorCalibration, TransferFittedUnderTheAlternationGivesTheRealQuantilesAfterIt) {
+  // Simulated raw values spread uniformly; real values of a class (log-normal around 0.28,
+  // log spread 0.25) that already carry an alternation of e^+-0.1.
+  std::vector<double> simulated, real;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < 20000; ++i) simulated.push_back(0.05 + 0.3 * (i + 0.5) / 20000.0);
+  for (int i = 0; i < 20000; ++i) real.push_back(0.28 * std::exp(0.25 * normal(rng) + (i % 2 ? 0.1 : -0.1)));
+  const std::vector<double> real_q = quantiles(real, 101);
+  auto worst = [&](const RemissionTransfer& t) {
+    std::vector<double> out;
+    for (std::size_t i = 0; i < simulated.size(); ++i)
+      out.push_back(std::clamp(t.apply(simulated[i]) * std::exp((i % 2 ? 1 : -1) * 0.1), 0.0, 1.0));
+    const std::vector<double> q = quantiles(out, 101);
+    double e = 0.0;
+    for (std::size_t k = 5; k <= 95; ++k) e = std::max(e, std::abs(q[k] - real_q[k]));  // the inner 90 %
+    return e;
+  };
+  const RemissionTransfer plain = fitRemissionTransfer(simulated, real, 101);
+  const RemissionTransfer fitted = fitRemissionTransfer(simulated, real, 101, 0.1);
+  EXPECT_EQ(plain.to, real_q);  // without the alternation: the plain quantile match
+  EXPECT_GT(worst(plain), 0.01);    // the alternation on top widens it
+  EXPECT_LT(worst(fitted), 0.004);  // the fit takes it out
+  EXPECT_TRUE(std::is_sorted(fitted.to.begin(), fitted.to.end()));
 }

@@ -132,6 +132,35 @@ TEST(FittedSensor, ConsecutiveFiringsAlternateInRemissionByTheParity) {
   EXPECT_LT(fitRemissionParity({plain.cloud}, sensor.lasers), 0.03);
 }
 
+TEST(FittedSensor, TheParityActsOnTheTransferredRemissionWhereTheFitMeasuresIt) {
+  // The shipped sensor: its transfers stretch some classes (road) and squeeze others, which
+  // would amplify or damp an alternation of the raw remission before them.
+  SensorParams sensor = SensorParams::preset("hdl64");
+  ASSERT_FALSE(sensor.remission_transfer.empty());
+  const SensorParams plain = sensor;
+  sensor.remission_parity = 0.1;
+  std::vector<Cloud> scans, plain_scans;
+  for (std::uint64_t seed = 3; seed <= 5; ++seed) {
+    SimulatorParams p = paramsWith(sensor), q = paramsWith(plain);
+    p.deskew = q.deskew = true;
+    scans.push_back(Simulator(p).scan(seed).cloud);
+    plain_scans.push_back(Simulator(q).scan(seed).cloud);
+  }
+  // Per return: the plain sensor's (transferred) remission times e^+-0.1.
+  ASSERT_EQ(scans[0].size(), plain_scans[0].size());
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < scans[0].size(); ++i) {
+    const float a = plain_scans[0][i].intensity, b = scans[0][i].intensity;
+    if (a < 0.1f || a > 0.8f) continue;
+    const float tolerance = 0.005f * std::exp(0.1f) + 0.0051f;  // both sides rounded to 0.01 steps
+    ASSERT_LT(std::min(std::abs(b - a * std::exp(0.1f)), std::abs(b - a * std::exp(-0.1f))), tolerance) << "point " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10000u);
+  // The fit reads back the amplitude that was set, from the returns alone.
+  EXPECT_NEAR(fitRemissionParity(scans, sensor.lasers), 0.1, 0.015);
+}
+
 TEST(FittedSensor, RemissionTransferReshapesAClassOnly) {
   SensorParams sensor = fittedSensor();
   // A scan with parked cars in view.

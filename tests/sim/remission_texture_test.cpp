@@ -96,6 +96,33 @@ TEST(RemissionSpeckle, EachKindOfSurfaceGetsItsOwn) {
   }
 }
 
+TEST(RemissionSpeckle, SidewalksAndParkingTakeTheirOwnWhenSetAndTheRoadsOtherwise) {
+  SceneParams p;
+  p.stuff_remission_speckle = 0.01;
+  std::map<std::uint16_t, std::set<float>> stuff;
+  const auto collect = [&](const SceneParams& params) {
+    stuff.clear();
+    for (std::uint64_t seed = 1; seed <= 4; ++seed)
+      for (const SurfaceTag& t : generateScene(params, seed).static_mesh.tags())
+        if (t.instance == 0) stuff[t.semantic].insert(t.speckle);
+  };
+  collect(p);
+  ASSERT_TRUE(stuff.count(44) && stuff.count(48));
+  EXPECT_EQ(stuff.at(48), std::set<float>{0.01f});
+  EXPECT_EQ(stuff.at(44), std::set<float>{0.01f});
+  p.sidewalk_remission_speckle = 0.11;
+  p.parking_remission_speckle = 0.12;
+  collect(p);
+  EXPECT_EQ(stuff.at(40), std::set<float>{0.01f});  // the road keeps the ground's
+  EXPECT_EQ(stuff.at(48), std::set<float>{0.11f});
+  EXPECT_EQ(stuff.at(44), std::set<float>{0.12f});
+  p.sidewalk_remission_speckle = 1.5;
+  EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find("sidewalk_remission_speckle"), std::string::npos);
+  p.sidewalk_remission_speckle = -1.0;
+  p.parking_remission_speckle = 1.01;
+  EXPECT_NE(pcl_smac_test::errorOf([&] { generateScene(p, 1); }).find("parking_remission_speckle"), std::string::npos);
+}
+
 TEST(StuffRemissionTexture, OutOfRangeIsRefused) {
   for (const char* knob : {"stuff_remission_texture", "stuff_remission_texture_scale", "stuff_remission_speckle",
                            "foliage_remission_speckle", "grass_remission_speckle", "facade_remission_speckle",

@@ -97,6 +97,10 @@ struct SceneParams {
   double fence_remission_speckle = 0.42;
   double bark_remission_speckle = 0.21;
   double pole_remission_speckle = 0.10;
+  /// Sidewalks and parking, which real scans show rougher than the road (paving, gravel, oil);
+  /// negative: stuff_remission_speckle, as the road.
+  double sidewalk_remission_speckle = -1.0;
+  double parking_remission_speckle = -1.0;
   /// Per-return relative remission noise of the things by kind: cars, trucks and other
   /// vehicles; bicycles and motorcycles; persons and riders (clothes, limbs, hair). With all
   /// 0.15 the things are those before.
@@ -110,8 +114,8 @@ struct SceneParams {
   /// The speckle of a thing of raw class `semantic` (moving ids included).
   double thingSpeckle(std::uint16_t semantic) const;
   /// The speckle of a stuff surface of class `semantic` that is not foliage or grass:
-  /// facade, fence, bark or pole for building, fence, trunk and pole, else
-  /// stuff_remission_speckle.
+  /// facade, fence, bark, pole, sidewalk or parking for those classes (the last two falling
+  /// back to stuff_remission_speckle when negative), else stuff_remission_speckle.
   double stuffSpeckle(std::uint16_t semantic) const;
   /// Throws pcl_smac::Error naming the first knob out of range.
   void validate() const;

@@ -66,6 +66,28 @@ std::vector<double> quantiles(std::vector<double> values, int count) {
   return out;
 }
 
+RemissionTransfer fitRemissionTransfer(const std::vector<double>& simulated, const std::vector<double>& real, int count,
+                                       double parity) {
+  RemissionTransfer t{quantiles(simulated, count), quantiles(real, count)};
+  if (t.from.empty() || t.to.empty() || parity <= 0.0) return t;
+  // In log terms the alternation adds parity^2 to the variance of the transferred remission.
+  // The targets are the real quantiles drawn towards their log median so that their log
+  // spread is the real one less parity^2; the spread from the interquartile range, so that a
+  // dark tail does not hide the core's width; returns stored as 0 stay 0.
+  constexpr double kPositive = 0.005;
+  std::vector<double> logs;
+  for (const double v : real)
+    if (v >= kPositive) logs.push_back(std::log(v));
+  if (logs.size() < 4) return t;
+  const std::vector<double> q = quantiles(std::move(logs), 5);  // 0, 25, 50, 75, 100 %
+  const double centre = q[2], sigma = (q[3] - q[1]) / 1.349;      // the normal's IQR in sigmas
+  const double var = sigma * sigma;
+  const double shrink = var > parity * parity ? std::sqrt((var - parity * parity) / var) : 0.0;
+  for (double& v : t.to)
+    if (v >= kPositive) v = std::clamp(std::exp(centre + shrink * (std::log(v) - centre)), 0.0, 1.0);
+  return t;
+}
+
 int sectorOf(const pcl::PointXYZI& p, int sectors) {
   const double u = (std::atan2(p.y, p.x) + M_PI) / (2.0 * M_PI);
   return std::clamp(static_cast<int>(u * sectors), 0, sectors - 1);

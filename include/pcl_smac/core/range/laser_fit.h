@@ -50,6 +50,17 @@ std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int 
 /// 0 when no window is found.
 double fitRemissionParity(const std::vector<Cloud>& scans, const std::vector<LaserGeometry>& lasers);
 
+/// The remission transfer (`count` quantiles) that maps the simulated raw remission values
+/// `simulated` onto the distribution of `real`, when the simulator multiplies the transferred
+/// remission by e^+-`parity` on alternate firings and clamps it to [0, 1]
+/// (SensorParams::remission_parity): the real values carry the alternation already, which adds
+/// parity^2 to their log variance, so the targets are the real quantiles drawn towards their
+/// log median by sqrt(1 - parity^2 / variance), the variance from the log interquartile range
+/// (exact for log-normal values; zeros stay zero).
+/// With `parity` 0 it is the plain quantile match. Empty when either side is.
+RemissionTransfer fitRemissionTransfer(const std::vector<double>& simulated, const std::vector<double>& real, int count,
+                                       double parity = 0.0);
+
 /// Azimuth sector (0 .. sectors - 1, counted from azimuth -pi) of a point.
 int sectorOf(const pcl::PointXYZI& p, int sectors);
 

@@ -89,8 +89,8 @@ struct SensorParams {
   /// real sensor's do, instead of ray by ray. 1: each ray is drawn alone.
   double drop_run_length = 1.0;
   /// Log amplitude of the alternation of remission between consecutive firings of a laser
-  /// (simulator): odd firings' raw remission times exp(+a), even firings' times exp(-a), before
-  /// the transfer. A real HDL-64E's consecutive returns alternate so (smac_fit_sensor); 0: none.
+  /// (simulator): odd firings' remission times exp(+a), even firings' times exp(-a), after the
+  /// transfer. A real HDL-64E's consecutive returns alternate so (smac_fit_sensor); 0: none.
   double remission_parity = 0.0;
   double intensity_scale = 1.0;   ///< Multiplies stored intensity to get remission in [0,1].
   /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
