@@ -25,6 +25,11 @@ pcl_smac_fuzzer(fuzz_read_pcd LIBS pcl_smac_core)
 pcl_smac_fuzzer(fuzz_range_projection LIBS pcl_smac_core)
 pcl_smac_fuzzer(fuzz_panoptic_params LIBS pcl_smac_core)
 
+# Scene files are the simulator library's.
+if(PCL_SMAC_WITH_SIM)
+  pcl_smac_fuzzer(fuzz_scene_yaml LIBS pcl_smac_sim)
+endif()
+
 # The model file loader is the network library's.
 if(PCL_SMAC_WITH_NET)
   pcl_smac_fuzzer(fuzz_model_file LIBS pcl_smac_net)

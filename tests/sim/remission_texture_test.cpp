@@ -24,6 +24,8 @@ SimulatorParams untextured() {
   p.scene.fence_remission_speckle = 0.15;
   p.scene.bark_remission_speckle = 0.15;
   p.scene.pole_remission_speckle = 0.15;
+  p.scene.sidewalk_remission_speckle = 0.15;
+  p.scene.parking_remission_speckle = 0.15;
   return p;
 }
 
@@ -69,6 +71,8 @@ TEST(RemissionSpeckle, EachKindOfSurfaceGetsItsOwn) {
   p.fence_remission_speckle = 0.05;
   p.bark_remission_speckle = 0.06;
   p.pole_remission_speckle = 0.07;
+  p.sidewalk_remission_speckle = 0.11;
+  p.parking_remission_speckle = 0.12;
   p.vehicle_remission_speckle = 0.08;
   p.cycle_remission_speckle = 0.09;
   p.person_remission_speckle = 0.1;
@@ -81,7 +85,7 @@ TEST(RemissionSpeckle, EachKindOfSurfaceGetsItsOwn) {
     collect(scene.static_mesh);
     for (const MovingThing& m : scene.moving) collect(m.mesh);
   }
-  const std::map<std::uint16_t, float> expected_stuff = {{40, 0.01f}, {48, 0.01f}, {70, 0.02f}, {72, 0.03f},
+  const std::map<std::uint16_t, float> expected_stuff = {{40, 0.01f}, {48, 0.11f}, {44, 0.12f}, {70, 0.02f}, {72, 0.03f},
                                                          {50, 0.04f}, {51, 0.05f}, {71, 0.06f}, {80, 0.07f}};
   for (const auto& [raw, speckle] : expected_stuff) {
     ASSERT_TRUE(stuff.count(raw)) << "no stuff of class " << raw << " in six scenes";
@@ -99,12 +103,16 @@ TEST(RemissionSpeckle, EachKindOfSurfaceGetsItsOwn) {
 TEST(RemissionSpeckle, SidewalksAndParkingTakeTheirOwnWhenSetAndTheRoadsOtherwise) {
   SceneParams p;
   p.stuff_remission_speckle = 0.01;
+  p.sidewalk_remission_speckle = -1.0;  // negative: the road's
+  p.parking_remission_speckle = -1.0;
   std::map<std::uint16_t, std::set<float>> stuff;
   const auto collect = [&](const SceneParams& params) {
     stuff.clear();
-    for (std::uint64_t seed = 1; seed <= 4; ++seed)
-      for (const SurfaceTag& t : generateScene(params, seed).static_mesh.tags())
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const Scene scene = generateScene(params, seed);  // kept: tags() refers into it
+      for (const SurfaceTag& t : scene.static_mesh.tags())
         if (t.instance == 0) stuff[t.semantic].insert(t.speckle);
+    }
   };
   collect(p);
   ASSERT_TRUE(stuff.count(44) && stuff.count(48));

@@ -88,28 +88,28 @@ struct SceneParams {
   /// Per-return relative remission noise (SurfaceTag::speckle) of stuff surfaces by kind
   /// (things keep 0.15): ground and the stuff not named below; vegetation and grass, whose
   /// returns come from leaves and blades at many angles; facades (joints, windows, signs);
-  /// fences (slats, mesh, posts); bark; poles. With all 0.15 and no texture the scans are those
-  /// before the texture.
-  double stuff_remission_speckle = 0.07;
-  double foliage_remission_speckle = 0.30;
-  double grass_remission_speckle = 0.30;
-  double facade_remission_speckle = 0.13;
-  double fence_remission_speckle = 0.42;
-  double bark_remission_speckle = 0.21;
-  double pole_remission_speckle = 0.10;
+  /// fences (slats, mesh, posts); bark; poles. Fitted to the real neighbour correlation along
+  /// a laser at 1024 columns, the network's image (docs/simulator.md). With all 0.15 and no
+  /// texture the scans are those before the texture.
+  double stuff_remission_speckle = 0.086;
+  double foliage_remission_speckle = 0.230;
+  double grass_remission_speckle = 0.247;
+  double facade_remission_speckle = 0.108;
+  double fence_remission_speckle = 0.329;
+  double bark_remission_speckle = 0.234;
+  double pole_remission_speckle = 0.198;
   /// Sidewalks and parking, which real scans show rougher than the road (paving, gravel, oil);
   /// negative: stuff_remission_speckle, as the road.
-  double sidewalk_remission_speckle = -1.0;
-  double parking_remission_speckle = -1.0;
+  double sidewalk_remission_speckle = 0.118;
+  double parking_remission_speckle = 0.153;
   /// Per-return relative remission noise of the things by kind: cars, trucks and other
   /// vehicles; bicycles and motorcycles; persons and riders (clothes, limbs, hair). With all
   /// 0.15 the things are those before.
-  double vehicle_remission_speckle = 0.12;
+  double vehicle_remission_speckle = 0.156;
   double cycle_remission_speckle = 0.22;
   double person_remission_speckle = 0.31;
-  /// Scales every surface's per-return remission noise above (stuff and things): the knobs
-  /// were set against the real neighbour correlation at 2048 columns, where the real sensor's
-  /// alternating firings (SensorParams::remission_parity) lower it. 1 gives the scans before.
+  /// Scales every surface's per-return remission noise above (stuff and things). 1 gives the
+  /// scans of the knobs as set.
   double remission_speckle_scale = 1.0;
   /// The speckle of a thing of raw class `semantic` (moving ids included).
   double thingSpeckle(std::uint16_t semantic) const;

@@ -1,0 +1,2 @@
+crowdedness: 0.9
+backdrop: false
