@@ -75,6 +75,7 @@ if(PCL_SMAC_WITH_NET)
     SOURCES
       net/net_backend.cpp net/batch_norm_hook.cpp net/blocks.cpp net/clsa_kernels.cpp
       net/image_tensors.cpp net/model_io.cpp net/net_config.cpp net/sensor_header_fields.cpp net/sma_torch.cpp net/smac_net.cpp
+      net/weight_average.cpp
     PUBLIC_LIBS pcl_smac_core ${TORCH_LIBRARIES})
   # LibTorch's headers dominate the compile time of every file of the network libraries:
   # parse them once per build (the tests do the same).

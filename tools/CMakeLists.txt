@@ -35,7 +35,7 @@ if(PCL_SMAC_WITH_SIM)
 endif()
 
 # The network: scoring a model (on simulated scans too when the simulator is built),
-# a model file's description (and its sensor restamped), AdaBN adaptation, pseudo-labels for
+# a model file's description (and its sensor restamped), weight averages, AdaBN adaptation, pseudo-labels for
 # self-training, training charts; training itself and the input-swap study need both.
 if(PCL_SMAC_WITH_NET)
   pcl_smac_tool(smac_score_model SOURCES smac_score_model.cpp LIBS pcl_smac_net)
@@ -44,6 +44,7 @@ if(PCL_SMAC_WITH_NET)
     target_compile_definitions(smac_score_model PRIVATE PCL_SMAC_HAVE_SIM=1)
   endif()
   pcl_smac_tool(smac_model_info SOURCES smac_model_info.cpp LIBS pcl_smac_net)
+  pcl_smac_tool(smac_average_models SOURCES smac_average_models.cpp LIBS pcl_smac_net)
   pcl_smac_tool(smac_adapt_bn SOURCES smac_adapt_bn.cpp LIBS pcl_smac_train)
   pcl_smac_tool(smac_pseudo_label SOURCES smac_pseudo_label.cpp LIBS pcl_smac_net)
   pcl_smac_tool(smac_plot_training SOURCES smac_plot_training.cpp LIBS pcl_smac_train)

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     unsigned long long seed0 = 2000000000ULL;
     float bfs_radius = -1;
     bool use_knn = true;
-    bool reference = false, confusion = false;
+    bool reference = false, confusion = false, mirror_average = false;
     po::options_description opts("Usage: smac_score_model MODEL.smac [--sim N] [--kitti ROOT ...] [options]");
     opts.add_options()("help,h", "show this help")
         ("model", po::value(&model), "model file")
@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
         ("bfs-radius", po::value(&bfs_radius)->default_value(-1.0f), "one BFS radius for every class (default: the pipeline's per-class radii, the model's for the rest)")
         ("knn", po::value(&use_knn)->default_value(true), "KNN label transfer to points (else pixel lookup)")
         ("reference", po::bool_switch(&reference), "the reference path: the network without the inference optimisations, the straightforward KNN vote (to compare scores with the fast path)")
+        ("mirror-average", po::bool_switch(&mirror_average),
+         "also run the network on each scan mirrored left to right and average the two passes (test-time mirroring)")
         ("confusion", po::bool_switch(&confusion), "also print, for each true class, the classes its points were predicted as")
         ("params", po::value(&params_file), "pipeline parameters YAML (PanopticParams keys), applied last")
         ("threads", po::value(&threads)->default_value(2), "LibTorch threads");
@@ -96,8 +98,9 @@ int main(int argc, char** argv) {
     const ClassConfig classes = ClassConfig::loadDefault();
     auto loaded = net::readModel(model, classes.numClasses());
     const net::ModelInfo info = loaded.info;
-    auto backend = std::make_shared<net::NetBackend>(
-        std::move(loaded), model, reference ? net::NetInferenceOptions::reference() : net::NetInferenceOptions());
+    net::NetInferenceOptions inference = reference ? net::NetInferenceOptions::reference() : net::NetInferenceOptions();
+    inference.mirror_average = mirror_average;
+    auto backend = std::make_shared<net::NetBackend>(std::move(loaded), model, inference);
     backend->setNumberOfThreads(threads);
     PanopticParams params = net::pipelineParams(info);
     if (bfs_radius > 0) params.instance.bfs_radius = bfs_radius;
@@ -108,8 +111,8 @@ int main(int argc, char** argv) {
       params = PanopticParams::parse(readWholeFile(params_file, "pipeline parameters file"), params_file, params);
     }
     const PanopticPipeline pipeline(backend, classes, params, info.sensor);
-    std::printf("model %s: %s; BFS radius %.2f m\n", model.c_str(), info.config.describe().c_str(),
-                params.instance.bfs_radius);
+    std::printf("model %s: %s; BFS radius %.2f m%s\n", model.c_str(), info.config.describe().c_str(),
+                params.instance.bfs_radius, mirror_average ? "; test-time mirroring" : "");
     for (const auto& [name, r] : params.instance.bfs_radius_by_class) std::printf("  BFS radius of %s: %.2f m\n", name.c_str(), r);
     for (const auto& [name, k] : params.instance.sma_kernel_by_class)
       std::printf("  SMA kernel of %s: %d%s\n", name.c_str(), k, k == 0 ? " (no attention)" : "");

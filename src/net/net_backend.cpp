@@ -104,6 +104,21 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
     geometries.insert(geometries.end(), same_geometry.begin(), same_geometry.end());
     flattened.clear();
   }
+  // Mirrored copies of every input follow them in the same batch: columns reversed, y negated.
+  // The input's y channel is normalised and multiplied by occupancy: (-y - m) / s = -yn - 2m/s.
+  const bool mirror = options_.mirror_average;
+  if (mirror) {
+    const std::size_t unmirrored = inputs.size();
+    const float shift = 2.0f * model_.info.normalization.mean[2] / model_.info.normalization.std[2];
+    for (std::size_t k = 0; k < unmirrored; ++k) {
+      torch::Tensor in = inputs[k].flip({3}).clone(torch::MemoryFormat::ChannelsLast);
+      in.select(1, 2).copy_(-in.select(1, 2) - shift * in.select(1, 5));
+      torch::Tensor geo = geometries[k].flip({3}).clone(torch::MemoryFormat::ChannelsLast);
+      geo.select(1, 1).neg_();
+      inputs.push_back(in);
+      geometries.push_back(geo);
+    }
+  }
   // NaN/Inf never reach the network: the projection skips such points, and any left in
   // the buffers are zeroed here.
   auto input = torch::nan_to_num(torch::cat(inputs, 0), 0.0, 0.0, 0.0);
@@ -112,17 +127,30 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   geometries.clear();
   NetOutput net_out = model_.net->forward(input, geometry);
   torch::Tensor probabilities;
+  if (mirror) {
+    // The mirrored half mapped back: columns reversed again, dy negated. Probabilities and
+    // offsets are averaged over both halves; the SMA features come from the unmirrored one.
+    const int64_t half = net_out.logits.size(0) / 2;
+    const auto direct = [half](const torch::Tensor& t) { return t.narrow(0, 0, half); };
+    const auto mirrored = [half](const torch::Tensor& t) { return t.narrow(0, half, half).flip({3}); };
+    const torch::Tensor p = torch::softmax(net_out.logits, 1);
+    probabilities = (direct(p) + mirrored(p)) * 0.5;
+    torch::Tensor back = mirrored(net_out.offsets).clone();
+    back.select(1, 1).neg_();
+    net_out.offsets = (direct(net_out.offsets) + back) * 0.5;
+    net_out.features = direct(net_out.features);
+  }
   if (both) {
-    // The two passes are averaged: class probabilities, offsets and SMA features.
+    // The two remission passes are averaged: class probabilities, offsets and SMA features.
     const auto B = static_cast<int64_t>(images.size());
     const auto mean = [B](const torch::Tensor& t) { return (t.narrow(0, 0, B) + t.narrow(0, B, B)) * 0.5; };
-    probabilities = mean(torch::softmax(net_out.logits, 1));
+    probabilities = mean(probabilities.defined() ? probabilities : torch::softmax(net_out.logits, 1));
     net_out.offsets = mean(net_out.offsets);
     net_out.features = mean(net_out.features);
-  } else if (options_.confidence) {
+  } else if (options_.confidence && !probabilities.defined()) {
     probabilities = torch::softmax(net_out.logits, 1);
   }
-  const auto sem = (both ? probabilities : net_out.logits).argmax(1).to(torch::kInt).contiguous();
+  const auto sem = (probabilities.defined() ? probabilities : net_out.logits).argmax(1).to(torch::kInt).contiguous();
   torch::Tensor conf;
   if (options_.confidence) conf = probabilities.amax(1).to(torch::kFloat).contiguous();
   const auto off = net_out.offsets.permute({0, 2, 3, 1}).contiguous();

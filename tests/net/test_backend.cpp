@@ -207,3 +207,59 @@ TEST(NetBackend, BothRemissionInputsAverageThePerPixelAndScanMeanPasses) {
   for (const PixelPrediction& p : pair)
     for (std::size_t i = 0; i < c.features.size(); ++i) ASSERT_NEAR(p.features[i], c.features[i], 1e-5f) << i;
 }
+
+// Test-time mirroring averages the network over the scan and its mirror image, so it gives the
+// mirror image's prediction mirrored: on a scan and on the same scan mirrored (y -> -y, columns
+// reversed; built here from the projected image's arrays), classes match column for column and
+// the offsets match with dy negated. The plain network is not mirror-symmetric, so a mirrored
+// pass that did not mirror the input right would break this.
+TEST(NetBackend, MirrorAverageGivesTheMirrorImagesPredictionMirrored) {
+  Cloud cloud = ringCloud(1500, 6);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(0.0f, 0.6f);
+  for (auto& p : cloud) p.intensity = u(rng);
+  NetInferenceOptions options;
+  options.mirror_average = true;
+  NetBackend plain(pcl_smac_test::tinyModel(ModelInfo::RemissionInput::kPerPixel, 7), "plain");
+  NetBackend averaged(pcl_smac_test::tinyModel(ModelInfo::RemissionInput::kPerPixel, 7), "mirror-averaged", options);
+  const RangeProjection projection(plain.sensor(), plain.info().normalization);
+  const RangeImage image = projection.project(cloud);
+  const int H = image.height, W = image.width;
+  RangeImage mirrored = image;
+  const ChannelNormalization& norm = plain.info().normalization;
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const std::size_t to = static_cast<std::size_t>(r * W + c), from = static_cast<std::size_t>(r * W + (W - 1 - c));
+      mirrored.pixel_point[to] = image.pixel_point[from];
+      mirrored.range[to] = image.range[from];
+      mirrored.remission[to] = image.remission[from];
+      for (int k = 0; k < 3; ++k) mirrored.xyz[to * 3 + k] = image.xyz[from * 3 + k] * (k == 1 ? -1.0f : 1.0f);
+      for (int k = 0; k < RangeImage::kInputChannels; ++k)
+        mirrored.input[to * RangeImage::kInputChannels + k] = image.input[from * RangeImage::kInputChannels + k];
+      if (mirrored.pixel_point[to] >= 0)
+        mirrored.input[to * RangeImage::kInputChannels + 2] = (mirrored.xyz[to * 3 + 1] - norm.mean[2]) / norm.std[2];
+    }
+  const auto mirrorIndex = [W](std::size_t i) {
+    const std::size_t r = i / static_cast<std::size_t>(W), c = i % static_cast<std::size_t>(W);
+    return r * static_cast<std::size_t>(W) + (static_cast<std::size_t>(W) - 1 - c);
+  };
+  const auto asymmetry = [&](const PixelPrediction& a, const PixelPrediction& b) {
+    double worst = 0;
+    std::size_t occupied = 0, same_class = 0;
+    for (std::size_t i = 0; i < a.semantic.size(); ++i) {
+      if (image.pixel_point[i] < 0) continue;
+      const std::size_t j = mirrorIndex(i);
+      ++occupied;
+      same_class += a.semantic[i] == b.semantic[j];
+      worst = std::max(worst, static_cast<double>(std::abs(a.offset_xy[i * 2] - b.offset_xy[j * 2])));
+      worst = std::max(worst, static_cast<double>(std::abs(a.offset_xy[i * 2 + 1] + b.offset_xy[j * 2 + 1])));
+    }
+    return std::make_pair(worst, static_cast<double>(same_class) / static_cast<double>(occupied));
+  };
+  const auto [plain_offsets, plain_classes] = asymmetry(plain.predict(image), plain.predict(mirrored));
+  EXPECT_GT(plain_offsets, 1e-3);
+  const auto [offsets, classes] = asymmetry(averaged.predict(image), averaged.predict(mirrored));
+  EXPECT_LT(offsets, 1e-4);
+  EXPECT_GT(classes, 0.999);
+  EXPECT_GE(classes, plain_classes);
+}

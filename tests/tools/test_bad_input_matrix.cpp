@@ -579,6 +579,35 @@ std::optional<Invocation> smacModelInfo(Case c, const Inputs& in, const std::str
   return std::nullopt;
 }
 
+std::optional<Invocation> smacAverageModels(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
+  if (c == Case::WrongLengthLabels || c == Case::NanInfCoordinates || c == Case::TenMillionPoints) {
+    why = "reads model files only (no scan, no labels)";
+    return std::nullopt;
+  }
+  const std::string model = in.model();
+  if (model.empty()) {
+    why = "needs a model file, made with smac_train, which is not built";
+    return std::nullopt;
+  }
+  const auto average = [&](const std::string& m, const std::string& o) {
+    return std::vector<std::string>{model, m, "--out", o};
+  };
+  const std::string soup = out + "/soup.smac";
+  switch (c) {
+    case Case::MissingFile: return Invocation{average(in.file("no_such.smac"), soup), "", {{"no_such.smac"}, {"cannot open"}}};
+    case Case::EmptyFile: return Invocation{average(in.file("empty.smac"), soup), "", {{"empty.smac"}, {"empty model file"}}};
+    case Case::TruncatedFile:
+      return Invocation{average(in.file("truncated.smac"), soup), "", {{"truncated.smac"}, {"truncated"}}};
+    case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
+    case Case::OutputEqualsInput: return Invocation{average(model, model), "", {{"overwrite"}}};
+    case Case::FullDisk: return Invocation{average(model, soup), "ulimit -f 1; ", {{"soup.smac"}, {"disk full", "too large"}}};
+    default: break;
+  }
+  why = "unknown case";
+  return std::nullopt;
+}
+
 std::optional<Invocation> smacPseudoLabel(Case c, const Inputs& in, const std::string& out, std::string& why) {
   if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
   if (c == Case::WrongLengthLabels) {
@@ -723,6 +752,7 @@ const std::vector<ToolSpec>& tools() {
       {"smac_train", "", smacTrain},
       {"smac_score_model", "", smacScoreModel},
       {"smac_model_info", "", smacModelInfo},
+      {"smac_average_models", "", smacAverageModels},
       {"smac_pseudo_label", "", smacPseudoLabel},
       {"smac_infer", "", smacInfer},
       {"smac_segment", "", smacSegment},

@@ -25,7 +25,12 @@ struct NetInferenceOptions {
   bool keep_freed_memory = true;
   /// Also fill PixelPrediction::confidence (pseudo-labelling, diagnostics).
   bool confidence = false;
-  static NetInferenceOptions reference() { return {false, false, false, false}; }
+  /// Test-time mirroring: the network also runs on the scan mirrored left to right (y -> -y,
+  /// the image's columns reversed, as the training's flip augmentation), and the class
+  /// probabilities and centre offsets of the two passes are averaged (the mirrored pass's
+  /// mapped back). The SMA features stay the unmirrored pass's. Twice the network's work.
+  bool mirror_average = false;
+  static NetInferenceOptions reference() { return {false, false, false, false, false}; }
 };
 
 /// SmacNet behind SemanticBackend: predict() runs the network on a range image
