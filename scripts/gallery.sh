@@ -97,8 +97,8 @@ other_model() {  # file name title
   segment "$name" "$title" "$kitti/velodyne/000000.bin" --labels "$kitti/labels/000000.label" --outlines
   model_args=("${saved[@]}")
 }
-other_model data/runs/ft33_d/final_ema.smac kitti_00_000000_cross_drive \
-  "The same frame, with the shipped model fine-tuned on the other drive only (segnet4d, run ft33_d): a drive the model never saw labelled"
+other_model data/runs/ftsoup_d/final_ema.smac kitti_00_000000_cross_drive \
+  "The same frame, with the shipped model fine-tuned on the other drive only (segnet4d, run ftsoup_d): a drive the model never saw labelled"
 segment ouster128_000000 "Ouster OS1-128 scan (no labels; without outlines, the instances are too many to read)" \
   "$shared/ouster128/000000.pcd" --sensor os1-128
 "$build/tools/smac_simulate" --out "$work/sim" --sequences 00 --scans 1 --seed 19 --sensor hdl64 > /dev/null
