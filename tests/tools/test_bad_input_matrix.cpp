@@ -550,36 +550,11 @@ std::optional<Invocation> smacScoreModel(Case c, const Inputs& in, const std::st
   return std::nullopt;
 }
 
-std::optional<Invocation> smacModelInfo(Case c, const Inputs& in, const std::string& out, std::string& why) {
-  if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
-  if (c == Case::WrongLengthLabels || c == Case::NanInfCoordinates || c == Case::TenMillionPoints) {
-    why = "reads a model file only (no scan, no labels)";
-    return std::nullopt;
-  }
-  const std::string model = in.model();
-  if (model.empty()) {
-    why = "needs a model file, made with smac_train, which is not built";
-    return std::nullopt;
-  }
-  const auto restamp = [&](const std::string& m, const std::string& o) {
-    return std::vector<std::string>{m, "--sensor", "hdl64-spec", "--out", o};
-  };
-  const std::string copy = out + "/copy.smac";
-  switch (c) {
-    case Case::MissingFile: return Invocation{restamp(in.file("no_such.smac"), copy), "", {{"no_such.smac"}, {"cannot open"}}};
-    case Case::EmptyFile: return Invocation{restamp(in.file("empty.smac"), copy), "", {{"empty.smac"}, {"empty model file"}}};
-    case Case::TruncatedFile:
-      return Invocation{restamp(in.file("truncated.smac"), copy), "", {{"truncated.smac"}, {"truncated"}}};
-    case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
-    case Case::OutputEqualsInput: return Invocation{restamp(model, model), "", {{"overwrite"}}};
-    case Case::FullDisk: return Invocation{restamp(model, copy), "ulimit -f 1; ", {{"copy.smac"}, {"disk full", "too large"}}};
-    default: break;
-  }
-  why = "unknown case";
-  return std::nullopt;
-}
-
-std::optional<Invocation> smacAverageModels(Case c, const Inputs& in, const std::string& out, std::string& why) {
+// A tool that reads a model file and writes one: `args(input, output)` is its command line with
+// `input` the model file under test; `written` names the output file.
+using ModelArgs = std::function<std::vector<std::string>(const std::string& input, const std::string& output)>;
+std::optional<Invocation> modelToModelTool(Case c, const Inputs& in, const std::string& written, const ModelArgs& args,
+                                           std::string& why) {
   if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
   if (c == Case::WrongLengthLabels || c == Case::NanInfCoordinates || c == Case::TenMillionPoints) {
     why = "reads model files only (no scan, no labels)";
@@ -590,22 +565,34 @@ std::optional<Invocation> smacAverageModels(Case c, const Inputs& in, const std:
     why = "needs a model file, made with smac_train, which is not built";
     return std::nullopt;
   }
-  const auto average = [&](const std::string& m, const std::string& o) {
-    return std::vector<std::string>{model, m, "--out", o};
-  };
-  const std::string soup = out + "/soup.smac";
+  const std::string name = written.substr(written.find_last_of('/') + 1);
   switch (c) {
-    case Case::MissingFile: return Invocation{average(in.file("no_such.smac"), soup), "", {{"no_such.smac"}, {"cannot open"}}};
-    case Case::EmptyFile: return Invocation{average(in.file("empty.smac"), soup), "", {{"empty.smac"}, {"empty model file"}}};
+    case Case::MissingFile: return Invocation{args(in.file("no_such.smac"), written), "", {{"no_such.smac"}, {"cannot open"}}};
+    case Case::EmptyFile: return Invocation{args(in.file("empty.smac"), written), "", {{"empty.smac"}, {"empty model file"}}};
     case Case::TruncatedFile:
-      return Invocation{average(in.file("truncated.smac"), soup), "", {{"truncated.smac"}, {"truncated"}}};
+      return Invocation{args(in.file("truncated.smac"), written), "", {{"truncated.smac"}, {"truncated"}}};
     case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
-    case Case::OutputEqualsInput: return Invocation{average(model, model), "", {{"overwrite"}}};
-    case Case::FullDisk: return Invocation{average(model, soup), "ulimit -f 1; ", {{"soup.smac"}, {"disk full", "too large"}}};
+    case Case::OutputEqualsInput: return Invocation{args(model, model), "", {{"overwrite"}}};
+    case Case::FullDisk: return Invocation{args(model, written), "ulimit -f 1; ", {{name}, {"disk full", "too large"}}};
     default: break;
   }
   why = "unknown case";
   return std::nullopt;
+}
+
+std::optional<Invocation> smacModelInfo(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  const auto restamp = [](const std::string& m, const std::string& o) {
+    return std::vector<std::string>{m, "--sensor", "hdl64-spec", "--out", o};
+  };
+  return modelToModelTool(c, in, out + "/copy.smac", restamp, why);
+}
+
+std::optional<Invocation> smacAverageModels(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  const std::string model = in.model();
+  const auto average = [model](const std::string& m, const std::string& o) {
+    return std::vector<std::string>{model, m, "--out", o};
+  };
+  return modelToModelTool(c, in, out + "/soup.smac", average, why);
 }
 
 std::optional<Invocation> smacPseudoLabel(Case c, const Inputs& in, const std::string& out, std::string& why) {

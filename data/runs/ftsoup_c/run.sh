@@ -1,16 +1,4 @@
 #!/bin/bash
-# Cross-drive fine-tuning of the soup of f33 and f34a. Usage: run.sh c|d|both CORE. Rule: data/runs/ftsoup_c/selection_rule.txt.
-set -e
-cd /work/main
-B=/work/runs/bin_ad
-D=/work/main/data/runs/f33
-export LD_LIBRARY_PATH=$B OMP_WAIT_POLICY=PASSIVE
-K=../shared/data/semantickitti; S=../shared/data/segnet4d
-run=$1
-case $run in c) own="$K"; other=$S ;; d) own="$S"; other=$K ;; both) own="$K $S"; other="" ;; esac
-name=ftsoup_$run
-taskset -c $2 $B/smac_train --out /work/runs/$name --init /work/runs/soup.smac --sensor $D/sensor.yaml --scene $D/scene.yaml \
-  --finetune $own --sim-share 0.5 --steps 600 --lr 0.001 --warmup 50 --ema-decay 0.99 --ema-start 0 --threads 1 \
-  --val-scans 5 --validate-every 0 --checkpoint-every 100 --seed 1 > /work/runs/$name.train.log 2>&1
-taskset -c $2 $B/smac_score_model /work/runs/$name/final_ema.smac --kitti $other $own --threads 1 > /work/runs/$name/scores_final_ema.txt 2>&1
-echo done > /work/runs/$name.done
+# Cross-drive fine-tuning of the soup of f33 and f34a: ft33_c's script from another start.
+# Usage: run.sh c|d|both CORE. Rule: data/runs/ftsoup_c/selection_rule.txt.
+INIT=/work/runs/soup.smac PREFIX=ftsoup B=/work/runs/bin_ad exec /work/main/data/runs/ft33_c/run.sh "$@"
