@@ -150,7 +150,8 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   } else if (options_.confidence && !probabilities.defined()) {
     probabilities = torch::softmax(net_out.logits, 1);
   }
-  const auto sem = (probabilities.defined() ? probabilities : net_out.logits).argmax(1).to(torch::kInt).contiguous();
+  // Averaged passes are classed by their mean probabilities, a single pass by its logits.
+  const auto sem = (mirror || both ? probabilities : net_out.logits).argmax(1).to(torch::kInt).contiguous();
   torch::Tensor conf;
   if (options_.confidence) conf = probabilities.amax(1).to(torch::kFloat).contiguous();
   const auto off = net_out.offsets.permute({0, 2, 3, 1}).contiguous();
