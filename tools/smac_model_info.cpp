@@ -38,6 +38,7 @@ void printInfo(const std::string& path, net::LoadedModel& m) {
   std::printf(", std");
   for (float v : i.normalization.std) std::printf(" %.4g", v);
   std::printf("\n  remission input: %s\n", net::toString(i.remission_input).c_str());
+  std::printf("  BatchNorm statistics: %s\n", net::toString(i.batch_norm_statistics).c_str());
   std::printf("  SMA cell %.3g m, kernel %d; BFS radius %.3g m\n", i.sma.cell_size, i.sma.kernel_size, i.bfs_radius);
   for (const auto& [k, v] : i.notes) std::printf("  %s: %s\n", k.c_str(), v.c_str());
 }
@@ -66,27 +67,38 @@ void requireSameImage(const SensorParams& current, const SensorParams& replaceme
 
 int main(int argc, char** argv) {
   return tools::runTool("smac_model_info", [&]() {
-    std::string model, sensor_arg, remission_arg, out;
+    std::string model, sensor_arg, remission_arg, statistics_arg, out;
     po::options_description opts(
-        "Usage: smac_model_info MODEL.smac [--sensor SENSOR] [--remission-input MODE] [--out NEW.smac]");
+        "Usage: smac_model_info MODEL.smac [--sensor SENSOR] [--remission-input MODE] [--batch-norm-statistics S] "
+        "[--out NEW.smac]");
     opts.add_options()("help,h", "show this help")
         ("model", po::value(&model), "model file")
         ("sensor", po::value(&sensor_arg), "with --out: the sensor (preset or YAML) the copy describes; same image size, field of view and intensity scale")
         ("remission-input", po::value(&remission_arg), "with --out: per-pixel, scan-mean or both (the two passes averaged)")
-        ("out", po::value(&out), "the model file to write, with --sensor and/or --remission-input");
+        ("batch-norm-statistics", po::value(&statistics_arg), "with --out: running (estimated in training) or scan (each scan's own, at inference)")
+        ("out", po::value(&out), "the model file to write, with --sensor, --remission-input and/or --batch-norm-statistics");
     po::positional_options_description pos;
     pos.add("model", 1);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts, &pos);
     if (!vm) return 0;
     if (model.empty()) throw tools::UsageError{"need MODEL.smac"};
-    const bool changes = !sensor_arg.empty() || !remission_arg.empty();
-    if (changes != !out.empty()) throw tools::UsageError{"--out goes with --sensor and/or --remission-input"};
+    const bool changes = !sensor_arg.empty() || !remission_arg.empty() || !statistics_arg.empty();
+    if (changes != !out.empty())
+      throw tools::UsageError{"--out goes with --sensor, --remission-input and/or --batch-norm-statistics"};
     std::optional<net::ModelInfo::RemissionInput> remission;
     if (!remission_arg.empty()) {
       try {
         remission = net::parseRemissionInput(remission_arg);
       } catch (const Error& e) {
         throw tools::UsageError{std::string("--remission-input: ") + e.what()};
+      }
+    }
+    std::optional<net::ModelInfo::BatchNormStatistics> statistics;
+    if (!statistics_arg.empty()) {
+      try {
+        statistics = net::parseBatchNormStatistics(statistics_arg);
+      } catch (const Error& e) {
+        throw tools::UsageError{std::string("--batch-norm-statistics: ") + e.what()};
       }
     }
     net::LoadedModel m = net::readModel(model, ClassConfig::loadDefault().numClasses());
@@ -106,9 +118,15 @@ int main(int argc, char** argv) {
                                             net::toString(m.info.remission_input) + ")";
       m.info.remission_input = *remission;
     }
+    if (statistics) {
+      m.info.notes["batch_norm_statistics_set"] = net::toString(*statistics) + " (was " +
+                                                  net::toString(m.info.batch_norm_statistics) + ")";
+      m.info.batch_norm_statistics = *statistics;
+    }
     net::saveModel(out, m.net, m.info);
-    std::printf("wrote %s: the weights of %s, sensor %s, remission input %s\n", out.c_str(), model.c_str(),
-                m.info.sensor.name.c_str(), net::toString(m.info.remission_input).c_str());
+    std::printf("wrote %s: the weights of %s, sensor %s, remission input %s, BatchNorm statistics %s\n", out.c_str(),
+                model.c_str(), m.info.sensor.name.c_str(), net::toString(m.info.remission_input).c_str(),
+                net::toString(m.info.batch_norm_statistics).c_str());
     return 0;
   });
 }

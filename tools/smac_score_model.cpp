@@ -111,8 +111,11 @@ int main(int argc, char** argv) {
       params = PanopticParams::parse(readWholeFile(params_file, "pipeline parameters file"), params_file, params);
     }
     const PanopticPipeline pipeline(backend, classes, params, info.sensor);
-    std::printf("model %s: %s; BFS radius %.2f m%s\n", model.c_str(), info.config.describe().c_str(),
-                params.instance.bfs_radius, mirror_average ? "; test-time mirroring" : "");
+    std::printf("model %s: %s; BFS radius %.2f m%s%s\n", model.c_str(), info.config.describe().c_str(),
+                params.instance.bfs_radius, mirror_average ? "; test-time mirroring" : "",
+                info.batch_norm_statistics == net::ModelInfo::BatchNormStatistics::kScan
+                    ? "; per-scan BatchNorm statistics"
+                    : "");
     for (const auto& [name, r] : params.instance.bfs_radius_by_class) std::printf("  BFS radius of %s: %.2f m\n", name.c_str(), r);
     for (const auto& [name, k] : params.instance.sma_kernel_by_class)
       std::printf("  SMA kernel of %s: %d%s\n", name.c_str(), k, k == 0 ? " (no attention)" : "");

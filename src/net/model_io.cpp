@@ -85,6 +85,20 @@ ModelInfo::RemissionInput parseRemissionInput(const std::string& word) {
   throw Error("a remission input is 'per-pixel', 'scan-mean' or 'both', not '" + word + "'");
 }
 
+std::string toString(ModelInfo::BatchNormStatistics statistics) {
+  switch (statistics) {
+    case ModelInfo::BatchNormStatistics::kRunning: return "running";
+    case ModelInfo::BatchNormStatistics::kScan: return "scan";
+  }
+  throw Error("unknown BatchNormStatistics");
+}
+
+ModelInfo::BatchNormStatistics parseBatchNormStatistics(const std::string& word) {
+  for (const auto s : {ModelInfo::BatchNormStatistics::kRunning, ModelInfo::BatchNormStatistics::kScan})
+    if (word == toString(s)) return s;
+  throw Error("BatchNorm statistics are 'running' or 'scan', not '" + word + "'");
+}
+
 std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   const NetConfig& c = info.config;
   std::ostringstream h;
@@ -108,6 +122,8 @@ std::string serializeModel(SmacNet& net, const ModelInfo& info) {
   h << "bfs_radius " << info.bfs_radius << "\n";
   if (info.remission_input != ModelInfo::RemissionInput::kPerPixel)
     h << "remission_input " << toString(info.remission_input) << "\n";
+  if (info.batch_norm_statistics != ModelInfo::BatchNormStatistics::kRunning)
+    h << "batch_norm_statistics " << toString(info.batch_norm_statistics) << "\n";
   for (const auto& [k, v] : info.notes) {
     std::string clean = v;
     for (auto& ch : clean)
@@ -184,6 +200,13 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
         info.remission_input = parseRemissionInput(it->second);
       } catch (const Error& e) {
         throw fileError(source, std::string("header field 'remission_input': ") + e.what());
+      }
+    }
+    if (const auto it = kv.find("batch_norm_statistics"); it != kv.end()) {
+      try {
+        info.batch_norm_statistics = parseBatchNormStatistics(it->second);
+      } catch (const Error& e) {
+        throw fileError(source, std::string("header field 'batch_norm_statistics': ") + e.what());
       }
     }
   } catch (const Error& e) {

@@ -15,13 +15,16 @@
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/pipeline/threads.h"
 #include "pcl_smac/net/image_tensors.h"
+#include "batch_norm_hook.h"
 
 namespace pcl_smac::net {
 
 NetBackend::NetBackend(LoadedModel model, std::string name, InferenceOptions options)
     : model_(std::move(model)), name_(std::move(name)), options_(options) {
   model_.net->eval();
-  if (options_.fold_batchnorm) foldBatchNorm(*model_.net);
+  // Folding bakes the running statistics into the convolutions: not for a model that
+  // normalises with each scan's own.
+  if (options_.fold_batchnorm && !scanStatistics()) foldBatchNorm(*model_.net);
   if (options_.keep_freed_memory) keepFreedMemoryForReuse();
 }
 
@@ -42,6 +45,16 @@ class PeakMemoryReporter : public c10::MemoryReportingInfoBase {
 
  private:
   int64_t current_ = 0, peak_ = 0;
+};
+
+/// Each image of the batch normalised with its own BatchNorm statistics while it lives.
+struct PerImageBatchNormScope {
+  PerImageBatchNormScope()
+      : previous(detail::setBatchNormOverride({&detail::perImageBatchNorm, nullptr, /*in_eval=*/true})) {}
+  ~PerImageBatchNormScope() { detail::setBatchNormOverride(previous); }
+  PerImageBatchNormScope(const PerImageBatchNormScope&) = delete;
+  PerImageBatchNormScope& operator=(const PerImageBatchNormScope&) = delete;
+  detail::BatchNormOverride previous;
 };
 
 void checkImage(const RangeImage& image, std::size_t n) {
@@ -125,7 +138,10 @@ std::vector<PixelPrediction> NetBackend::predictBatch(const std::vector<const Ra
   auto geometry = torch::nan_to_num(torch::cat(geometries, 0), 0.0, 0.0, 0.0);
   inputs.clear();
   geometries.clear();
+  std::optional<PerImageBatchNormScope> scan_statistics;
+  if (scanStatistics()) scan_statistics.emplace();
   NetOutput net_out = model_.net->forward(input, geometry);
+  scan_statistics.reset();
   torch::Tensor probabilities;
   if (mirror) {
     // The mirrored half mapped back: columns reversed again, dy negated. Probabilities and

@@ -10,6 +10,7 @@
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/pipeline/panoptic_pipeline.h"
+#include "pcl_smac/net/image_tensors.h"
 #include "pcl_smac/net/net_backend.h"
 #include "test_support.h"
 #include "tiny_model.h"
@@ -262,4 +263,65 @@ TEST(NetBackend, MirrorAverageGivesTheMirrorImagesPredictionMirrored) {
   EXPECT_LT(offsets, 1e-4);
   EXPECT_GT(classes, 0.999);
   EXPECT_GE(classes, plain_classes);
+}
+
+// A model that normalises with each scan's own BatchNorm statistics gives, for one scan, what
+// the network gives in training mode (BatchNorm over the batch of that one image), whatever
+// its running statistics hold; in a batch, each image keeps its own statistics.
+TEST(NetBackend, ScanBatchNormStatisticsAreEachImagesOwn) {
+  const auto scanModel = [] {
+    LoadedModel m = pcl_smac_test::tinyModel(ModelInfo::RemissionInput::kPerPixel, 8);
+    m.info.batch_norm_statistics = ModelInfo::BatchNormStatistics::kScan;
+    torch::NoGradGuard no_grad;
+    for (const auto& b : m.net->named_buffers())  // running statistics far from any image's
+      if (b.key().find("running_mean") != std::string::npos) b.value().fill_(3.0);
+      else if (b.key().find("running_var") != std::string::npos) b.value().fill_(0.01);
+    return m;
+  };
+  Cloud cloud = ringCloud(1500, 7), other = ringCloud(900, 8);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(0.0f, 0.6f);
+  for (auto& p : cloud) p.intensity = u(rng);
+  for (auto& p : other) p.intensity = 0.5f * u(rng);
+  NetBackend scan_statistics(scanModel(), "scan statistics");
+  const RangeProjection projection(scan_statistics.sensor(), scan_statistics.info().normalization);
+  const RangeImage image = projection.project(cloud), second = projection.project(other);
+  const PixelPrediction p = scan_statistics.predict(image);
+
+  LoadedModel reference = scanModel();
+  reference.net->train();
+  NetOutput out;
+  {
+    torch::NoGradGuard no_grad;
+    auto [input, geometry] = imageTensors(image);
+    out = reference.net->forward(torch::nan_to_num(input, 0.0, 0.0, 0.0), torch::nan_to_num(geometry, 0.0, 0.0, 0.0));
+  }
+  const auto semantic = out.logits.argmax(1).to(torch::kInt).contiguous();
+  const auto offsets = out.offsets.permute({0, 2, 3, 1}).contiguous();
+  std::size_t occupied = 0, same = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < p.semantic.size(); ++i) {
+    if (image.pixel_point[i] < 0) continue;
+    ++occupied;
+    same += p.semantic[i] == semantic.data_ptr<int>()[i];
+    for (int k = 0; k < 2; ++k)
+      worst = std::max(worst, static_cast<double>(std::abs(p.offset_xy[i * 2 + k] - offsets.data_ptr<float>()[i * 2 + k])));
+  }
+  ASSERT_GT(occupied, 100u);
+  EXPECT_GT(static_cast<double>(same) / static_cast<double>(occupied), 0.999);
+  EXPECT_LT(worst, 1e-4);
+
+  // The running statistics are not what it normalises with: the same weights read with them
+  // predict otherwise.
+  LoadedModel running = scanModel();
+  running.info.batch_norm_statistics = ModelInfo::BatchNormStatistics::kRunning;
+  EXPECT_NE(NetBackend(std::move(running), "running statistics").predict(image).semantic, p.semantic);
+
+  // Two different scans in one batch: each is normalised as it is alone.
+  const PixelPrediction q = scan_statistics.predict(second);
+  const auto pair = scan_statistics.predictBatch({&image, &second});
+  for (std::size_t i = 0; i < p.offset_xy.size(); ++i) {
+    ASSERT_NEAR(pair[0].offset_xy[i], p.offset_xy[i], 1e-4f) << i;
+    ASSERT_NEAR(pair[1].offset_xy[i], q.offset_xy[i], 1e-4f) << i;
+  }
 }

@@ -356,3 +356,20 @@ TEST(ModelIo, RemissionInputRoundTripsAndBadValuesAreRefused) {
   bad.replace(bad.find("scan-mean"), 9, "scan-max!");
   expectErrorContaining([&] { parseModel(bad, "d.smac"); }, "d.smac", "remission_input");
 }
+
+// The BatchNorm statistics: absent from the header for running statistics (files as before),
+// "scan" round-trips, and any other value is refused naming the file.
+TEST(ModelIo, BatchNormStatisticsRoundTripAndBadValuesAreRefused) {
+  ModelInfo info = tinyInfo();
+  SmacNet net(info.config);
+  const std::string running = serializeModel(net, info);
+  EXPECT_EQ(running.find("batch_norm_statistics"), std::string::npos);
+  EXPECT_EQ(parseModel(running, "a.smac").info.batch_norm_statistics, ModelInfo::BatchNormStatistics::kRunning);
+  info.batch_norm_statistics = ModelInfo::BatchNormStatistics::kScan;
+  const std::string scan = serializeModel(net, info);
+  EXPECT_NE(scan.find("batch_norm_statistics scan\n"), std::string::npos);
+  EXPECT_EQ(parseModel(scan, "b.smac").info.batch_norm_statistics, ModelInfo::BatchNormStatistics::kScan);
+  std::string bad = scan;
+  bad.replace(bad.find("statistics scan"), 15, "statistics both");
+  expectErrorContaining([&] { parseModel(bad, "d.smac"); }, "d.smac", "batch_norm_statistics");
+}

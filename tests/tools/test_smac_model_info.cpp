@@ -1,10 +1,11 @@
 // Runs the built smac_model_info on the shipped model: the description names the sensor it
 // was trained on; a copy restamped with a sensor of the same image carries that sensor, and
 // a sensor of another image width is refused without writing anything; a copy with another
-// remission input says so, and an unknown remission input is refused.
+// remission input or other BatchNorm statistics says so, and unknown values are refused.
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -55,29 +56,44 @@ TEST(SmacModelInfo, DescribesTheShippedModelAndRestampsItsSensor) {
   EXPECT_FALSE(fs::exists(refused));
 }
 
-TEST(SmacModelInfo, SetsTheRemissionInputOfACopyAndRefusesUnknownOnes) {
-  if (!fs::exists(pcl_smac_test::toolPath("smac_model_info"))) GTEST_SKIP() << "smac_model_info is not built";
+namespace {
+// A copy written with `flag` set to the value other than the shipped model's (of `values`,
+// printed as "`label`: value") says so and notes the change (`note`); an unknown value is
+// refused without writing anything, and the flag without --out is a usage error.
+void expectCopySetting(const std::string& flag, const std::string& label, const std::string& note,
+                       const std::vector<std::string>& values) {
   const auto info = runTool("smac_model_info", {kModel});
   ASSERT_EQ(info.exit_code, 0) << info.output;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(info.output, m, std::regex("remission input: ([a-z-]+)"))) << info.output;
+  ASSERT_TRUE(std::regex_search(info.output, m, std::regex(label + ": ([a-z-]+)"))) << info.output;
   const std::string shipped = m[1];
-  const std::string other = shipped == "scan-mean" ? "per-pixel" : "scan-mean";
+  const std::string other = shipped == values[0] ? values[1] : values[0];
 
   const ScratchDir dir;
   const std::string copy = dir.file("other.smac");
-  const auto set = runTool("smac_model_info", {kModel, "--remission-input", other, "--out", copy});
+  const auto set = runTool("smac_model_info", {kModel, flag, other, "--out", copy});
   ASSERT_EQ(set.exit_code, 0) << set.output;
   const auto after = runTool("smac_model_info", {copy});
   ASSERT_EQ(after.exit_code, 0) << after.output;
-  EXPECT_TRUE(contains(after.output, "remission input: " + other)) << after.output;
-  EXPECT_TRUE(contains(after.output, "remission_input_set: " + other + " (was " + shipped + ")")) << after.output;
+  EXPECT_TRUE(contains(after.output, label + ": " + other)) << after.output;
+  EXPECT_TRUE(contains(after.output, note + ": " + other + " (was " + shipped + ")")) << after.output;
 
   const std::string refused = dir.file("bad.smac");
-  const auto bad = runTool("smac_model_info", {kModel, "--remission-input", "brightest", "--out", refused});
+  const auto bad = runTool("smac_model_info", {kModel, flag, "brightest", "--out", refused});
   EXPECT_NE(bad.exit_code, 0) << bad.output;
   EXPECT_TRUE(contains(bad.output, "brightest")) << bad.output;
   EXPECT_FALSE(fs::exists(refused));
-  const auto alone = runTool("smac_model_info", {kModel, "--remission-input", "both"});
+  const auto alone = runTool("smac_model_info", {kModel, flag, values[1]});
   EXPECT_NE(alone.exit_code, 0) << alone.output;
+}
+}  // namespace
+
+TEST(SmacModelInfo, SetsTheRemissionInputOfACopyAndRefusesUnknownOnes) {
+  if (!fs::exists(pcl_smac_test::toolPath("smac_model_info"))) GTEST_SKIP() << "smac_model_info is not built";
+  expectCopySetting("--remission-input", "remission input", "remission_input_set", {"scan-mean", "per-pixel"});
+}
+
+TEST(SmacModelInfo, SetsTheBatchNormStatisticsOfACopyAndRefusesUnknownOnes) {
+  if (!fs::exists(pcl_smac_test::toolPath("smac_model_info"))) GTEST_SKIP() << "smac_model_info is not built";
+  expectCopySetting("--batch-norm-statistics", "BatchNorm statistics", "batch_norm_statistics_set", {"scan", "running"});
 }

@@ -38,6 +38,12 @@ struct ModelInfo {
   /// both). Written to the header only when it is not per-pixel.
   enum class RemissionInput { kPerPixel, kScanMean, kBoth };
   RemissionInput remission_input = RemissionInput::kPerPixel;
+  /// Which statistics the BatchNorm layers normalise with at inference: the running ones
+  /// estimated in training (or by adaptBatchNorm), or each scan's own, per channel over the
+  /// image's pixels (test-time normalisation: every scan adapts only itself). Written to the
+  /// header only when it is not running.
+  enum class BatchNormStatistics { kRunning, kScan };
+  BatchNormStatistics batch_norm_statistics = BatchNormStatistics::kRunning;
   std::map<std::string, std::string> notes;  ///< provenance (command, seed, commit, step...)
 };
 
@@ -45,6 +51,11 @@ struct ModelInfo {
 /// parseRemissionInput throws pcl_smac::Error for any other word.
 std::string toString(ModelInfo::RemissionInput input);
 ModelInfo::RemissionInput parseRemissionInput(const std::string& word);
+
+/// The header spelling of a BatchNormStatistics ("running", "scan"), and back;
+/// parseBatchNormStatistics throws pcl_smac::Error for any other word.
+std::string toString(ModelInfo::BatchNormStatistics statistics);
+ModelInfo::BatchNormStatistics parseBatchNormStatistics(const std::string& word);
 
 /// A model in memory: the network (eval mode) and its description.
 struct LoadedModel {

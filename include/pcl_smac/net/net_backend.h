@@ -17,7 +17,7 @@ namespace pcl_smac::net {
 /// How NetBackend::predict() runs the network. The default is the fast path; reference() is
 /// the plain eval-mode network under NoGradGuard, the baseline benchmarks and tests compare with.
 struct NetInferenceOptions {
-  bool fold_batchnorm = true;  ///< BatchNorm folded into the convolutions at construction
+  bool fold_batchnorm = true;  ///< BatchNorm folded into the convolutions at construction (running statistics only)
   bool inference_mode = true;  ///< c10::InferenceMode instead of NoGradGuard
   /// At construction, tell glibc's malloc to keep freed activation-sized blocks for reuse
   /// instead of returning them to the system (process-wide, once; see docs/network.md,
@@ -35,7 +35,10 @@ struct NetInferenceOptions {
 
 /// SmacNet behind SemanticBackend: predict() runs the network on a range image
 /// (channels_last, no autograd) and returns the per-pixel argmax, offsets and SMA
-/// features; smaAttentionLogits() runs SMA's MLP.
+/// features; smaAttentionLogits() runs SMA's MLP. A model whose file says
+/// `batch_norm_statistics scan` normalises every image with its own BatchNorm statistics
+/// (each image of a batch, each remission pass and mirror image alone); its BatchNorm is
+/// then never folded.
 class NetBackend : public SemanticBackend {
  public:
   using InferenceOptions = NetInferenceOptions;
@@ -65,6 +68,10 @@ class NetBackend : public SemanticBackend {
   SmacNet& network() { return model_.net; }
 
  private:
+  bool scanStatistics() const {
+    return model_.info.batch_norm_statistics == ModelInfo::BatchNormStatistics::kScan;
+  }
+
   LoadedModel model_;
   std::string name_;
   InferenceOptions options_;

@@ -1,0 +1,13 @@
+foliage_remission_speckle: 0.230
+grass_remission_speckle: 0.247
+facade_remission_speckle: 0.108
+fence_remission_speckle: 0.329
+pole_remission_speckle: 0.198
+vehicle_remission_speckle: 0.156
+stuff_remission_speckle: 0.086
+sidewalk_remission_speckle: 0.118
+parking_remission_speckle: 0.153
+bark_remission_speckle: 0.234
+vegetation: 0.5
+terraced_street_share: 0.5
+crowdedness: 0.75
