@@ -63,6 +63,18 @@ void requireSameImage(const SensorParams& current, const SensorParams& replaceme
   differ("intensity_scale", current.intensity_scale, replacement.intensity_scale);
 }
 
+/// The value of `flag` read by `parse` (nothing when the flag was not given); a word `parse`
+/// refuses is a usage error naming the flag.
+template <typename T>
+std::optional<T> parseSetting(const std::string& word, const char* flag, T (*parse)(const std::string&)) {
+  if (word.empty()) return std::nullopt;
+  try {
+    return parse(word);
+  } catch (const Error& e) {
+    throw tools::UsageError{std::string(flag) + ": " + e.what()};
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,22 +97,8 @@ int main(int argc, char** argv) {
     const bool changes = !sensor_arg.empty() || !remission_arg.empty() || !statistics_arg.empty();
     if (changes != !out.empty())
       throw tools::UsageError{"--out goes with --sensor, --remission-input and/or --batch-norm-statistics"};
-    std::optional<net::ModelInfo::RemissionInput> remission;
-    if (!remission_arg.empty()) {
-      try {
-        remission = net::parseRemissionInput(remission_arg);
-      } catch (const Error& e) {
-        throw tools::UsageError{std::string("--remission-input: ") + e.what()};
-      }
-    }
-    std::optional<net::ModelInfo::BatchNormStatistics> statistics;
-    if (!statistics_arg.empty()) {
-      try {
-        statistics = net::parseBatchNormStatistics(statistics_arg);
-      } catch (const Error& e) {
-        throw tools::UsageError{std::string("--batch-norm-statistics: ") + e.what()};
-      }
-    }
+    const auto remission = parseSetting(remission_arg, "--remission-input", &net::parseRemissionInput);
+    const auto statistics = parseSetting(statistics_arg, "--batch-norm-statistics", &net::parseBatchNormStatistics);
     net::LoadedModel m = net::readModel(model, ClassConfig::loadDefault().numClasses());
     if (out.empty()) {
       printInfo(model, m);
