@@ -1,0 +1,14 @@
+foliage_remission_speckle: 0.230
+grass_remission_speckle: 0.247
+facade_remission_speckle: 0.108
+fence_remission_speckle: 0.329
+pole_remission_speckle: 0.198
+vehicle_remission_speckle: 0.156
+stuff_remission_speckle: 0.086
+sidewalk_remission_speckle: 0.118
+parking_remission_speckle: 0.153
+bark_remission_speckle: 0.234
+vegetation: 0.8
+low_fence_share: 0.7
+curb_height_min: 0.04
+crowdedness: 0.5
