@@ -1,15 +1,5 @@
 #!/bin/bash
 # Run f36: f33 final continued 6,000 steps (seed 37) on another variant of f33's scenes (more green frontage, more
 # fence panels, lower curbs, looser parked rows: scene.yaml here), a soup ingredient unlike f34a and f35.
-# Usage: run.sh CORE [--resume]   (binaries copied to /work/runs/bin; run from a copy of this script)
-set -e
-cd /work/main
-C=$1; shift 1
-B=/work/runs/bin
-D=/work/main/data/runs/f36
-O=/work/runs/f36
-export LD_LIBRARY_PATH=$B OMP_WAIT_POLICY=PASSIVE
-taskset -c $C $B/smac_train --out $O --init /work/main/data/runs/f33/final.smac --sensor /work/main/data/runs/f33/sensor.yaml \
-  --scene $D/scene.yaml --steps 6000 --lr 0.001 --warmup 100 --threads 1 --val-scans 10 --validate-every 6000 \
-  --checkpoint-every 200 --ema-decay 0.999 --ema-start 1000 --seed 37 "$@" >> $O.train.log 2>&1
-echo done > $O.done
+# Usage: run.sh CORE [--resume]   (f35's script with this run's name, scenes and seed)
+RUN=f36 SEED=37 exec /work/main/data/runs/f35/run.sh "$@"
