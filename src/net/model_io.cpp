@@ -63,6 +63,20 @@ std::vector<float> parseFloats(const std::map<std::string, std::string>& kv, std
   return v;
 }
 
+/// An optional header field spelled as one word of an enumeration: `value` is left as it is
+/// when the field is absent; a word `parse` refuses is an error naming the file and the field.
+template <typename T>
+void readWordField(const std::map<std::string, std::string>& kv, const std::string& key,
+                   T (*parse)(const std::string&), const std::string& source, T& value) {
+  const auto it = kv.find(key);
+  if (it == kv.end()) return;
+  try {
+    value = parse(it->second);
+  } catch (const Error& e) {
+    throw fileError(source, "header field '" + key + "': " + e.what());
+  }
+}
+
 /// Throws when `value` is not positive (the header's scales, sizes and radii).
 void requirePositive(double value, const std::string& key, const std::string& source) {
   if (!(value > 0)) throw fileError(source, "model header: '" + key + "' must be positive");
@@ -195,20 +209,8 @@ LoadedModel parseModel(const std::string& bytes, const std::string& source, int 
     requirePositive(info.sma.kernel_size, "sma_kernel", source);
     info.bfs_radius = parseNumber<double>(kv, "bfs_radius", source);
     requirePositive(info.bfs_radius, "bfs_radius", source);
-    if (const auto it = kv.find("remission_input"); it != kv.end()) {
-      try {
-        info.remission_input = parseRemissionInput(it->second);
-      } catch (const Error& e) {
-        throw fileError(source, std::string("header field 'remission_input': ") + e.what());
-      }
-    }
-    if (const auto it = kv.find("batch_norm_statistics"); it != kv.end()) {
-      try {
-        info.batch_norm_statistics = parseBatchNormStatistics(it->second);
-      } catch (const Error& e) {
-        throw fileError(source, std::string("header field 'batch_norm_statistics': ") + e.what());
-      }
-    }
+    readWordField(kv, "remission_input", &parseRemissionInput, source, info.remission_input);
+    readWordField(kv, "batch_norm_statistics", &parseBatchNormStatistics, source, info.batch_norm_statistics);
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.rfind(source, 0) == 0) throw;
