@@ -17,6 +17,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/ego_speed_option.h"
 #include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/atomic_file.h"
@@ -39,6 +40,15 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
+}
+
+// The median (minimum to maximum) over the scans of their seams ahead or behind.
+std::string seamSummary(const std::vector<sim::ScanSeam>& seams, bool behind) {
+  if (seams.empty()) return "-";
+  std::vector<double> v;
+  for (const sim::ScanSeam& s : seams) v.push_back(behind ? s.behind_m : s.ahead_m);
+  std::sort(v.begin(), v.end());
+  return fmt("%+.2f", v[v.size() / 2]) + " (" + fmt("%+.2f", v.front()) + " to " + fmt("%+.2f", v.back()) + ")";
 }
 
 std::string summary(const std::vector<std::size_t>& v) {
@@ -135,6 +145,13 @@ std::string rangeImageReport(const sim::RangeImageStatistics& real, const sim::R
   for (std::size_t l = 0; l < std::max(er.size(), es.size()); ++l)
     o << "| " << l << " | " << cell(er, l, true) << " | " << cell(er, l, false) << " | " << cell(es, l, true) << " | "
       << cell(es, l, false) << " |\n";
+  o << "\nWhere the sweep closes (the lowest quarter of the lasers, their rings on the ground; per scan the median "
+       "over those lasers of the horizontal range of a laser's first returns less its last, ahead, and of its returns "
+       "before the wrap at +-pi less those after it, behind; metres; a scan deskewed while moving jumps by the sweep's "
+       "travel where the sweep starts and ends; median over the scans, minimum to maximum):\n\n"
+    << "| seam | real | simulated |\n|---|---|---|\n"
+    << "| ahead | " << seamSummary(real.seams(), false) << " | " << seamSummary(simu.seams(), false) << " |\n"
+    << "| behind | " << seamSummary(real.seams(), true) << " | " << seamSummary(simu.seams(), true) << " |\n";
   o << "\nRemission per train class (labelled scans): total-variation distance of the histograms ("
     << real.options().class_remission_bin << " bins) and the share of zero returns (remission < "
     << real.options().zero_remission << "), and the texture: the correlation of the remission of horizontally adjacent "
@@ -279,6 +296,7 @@ int main(int argc, char** argv) {
   return tools::runTool("smac_sim_report", [&]() {
     std::vector<std::string> real_roots;
     std::string sensor_name, projection_name, scene_path, out, png;
+    double ego_speed_max = 0.0;
     int scans = 100, threads = 0;
     std::uint64_t seed = 1;
     po::options_description opts("Usage: smac_sim_report [options]");
@@ -293,6 +311,7 @@ int main(int argc, char** argv) {
         ("png", po::value(&png), "write a real (top) and a simulated (bottom) range image to this PNG")
         ("out", po::value(&out), "also write the Markdown report to this file");
     tools::addSceneOption(opts, scene_path);
+    tools::addEgoSpeedOption(opts, ego_speed_max);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
     if (scans < 1) throw tools::UsageError{"--scans must be at least 1"};
@@ -323,6 +342,7 @@ int main(int argc, char** argv) {
     params.sensor = sensor;
     params.scene = tools::sceneFromOption(scene_path);
     params.deskew = !sensor.lasers.empty();  // a fitted sensor is simulated like SemanticKITTI's scans, as in training
+    tools::applyEgoSpeedOption(params, ego_speed_max);
     const sim::Simulator simulator(params);
     std::vector<sim::SimulatedScan> results(static_cast<std::size_t>(scans));
     std::atomic<int> next{0};

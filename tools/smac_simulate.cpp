@@ -17,6 +17,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/ego_speed_option.h"
 #include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/atomic_file.h"
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
     // next scan instead of faulting fresh pages in (docs/simulator.md, "Speed").
     keepFreedMemoryForReuse();
     std::string out, sequences_text, sensor_name, scene_path, mode;
+    double ego_speed_max = 0.0;
     int scans = 0, threads = 0;
     std::uint64_t seed = 7;
     bool pcd = false;
@@ -82,10 +84,11 @@ int main(int argc, char** argv) {
         ("mode", po::value(&mode)->default_value("independent"),
          "independent: a new scene per scan; drive: the ego drives through one scene per sequence")
         ("rolling-shutter", po::bool_switch(), "fire columns over the sweep while everything moves")
-        ("deskew", po::bool_switch(), "rolling shutter, then every point in the frame at the sweep's start (SemanticKITTI)")
+        ("deskew", po::bool_switch(), "rolling shutter, then every point in the frame at mid-sweep, facing forward (SemanticKITTI)")
         ("pcd", po::bool_switch(&pcd), "also write pcd/NNNNNN.pcd (PointXYZI, binary compressed)")
         ("threads", po::value(&threads)->default_value(0), "worker threads (0: all cores)");
     tools::addSceneOption(opts, scene_path);
+    tools::addEgoSpeedOption(opts, ego_speed_max);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
     if (!vm) return 0;  // --help
     if (out.empty()) throw tools::UsageError{"--out DIR is required"};
@@ -101,6 +104,7 @@ int main(int argc, char** argv) {
     params.scene = tools::sceneFromOption(scene_path);
     params.rolling_shutter = (*vm)["rolling-shutter"].as<bool>();
     params.deskew = (*vm)["deskew"].as<bool>();
+    tools::applyEgoSpeedOption(params, ego_speed_max);
     const sim::Simulator simulator(params);
     const bool drive = mode == "drive";
 
@@ -112,6 +116,7 @@ int main(int argc, char** argv) {
     manifest << "generator: smac_simulate\nseed: " << seed << "\nsensor: " << params.sensor.name << "\nmode: " << mode
              << "\nrolling_shutter: " << (params.rolling_shutter ? "true" : "false")
              << "\ndeskew: " << (params.deskew ? "true" : "false") << "\n";
+    manifest << "ego_speed_max: " << params.ego_speed_max << "\n";
     if (!scene_path.empty()) manifest << "scene: " << scene_path << "\n";
     // A drive's scene depends on its length; independent scans do not (more can be added later).
     if (drive) manifest << "scans: " << scans << "\n";

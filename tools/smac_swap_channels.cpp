@@ -20,6 +20,7 @@
 
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
+#include "common/ego_speed_option.h"
 #include "common/scene_option.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/io/atomic_file.h"
@@ -159,6 +160,7 @@ std::string fmt(const char* f, double v) {
 int main(int argc, char** argv) {
   return tools::runTool("smac_swap_channels", [&]() {
     std::string model, sensor_name, scene_path, swaps_text, out;
+    double ego_speed_max = 0.0;
     std::vector<std::string> real_roots;
     int sim_scans = 20, threads = 1, max_frames = 0;
     std::uint64_t sim_seed = 1, seed = 1;
@@ -176,6 +178,7 @@ int main(int argc, char** argv) {
         ("threads", po::value(&threads)->default_value(1), "LibTorch threads")
         ("out", po::value(&out), "also write the Markdown table to this file");
     tools::addSceneOption(opts, scene_path);
+    tools::addEgoSpeedOption(opts, ego_speed_max);
     po::positional_options_description pos;
     pos.add("model", 1);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts, &pos);
@@ -239,6 +242,7 @@ int main(int argc, char** argv) {
     sp.sensor = SensorParams::fromNameOrFile(sensor_name);
     sp.scene = tools::sceneFromOption(scene_path);
     sp.deskew = !sp.sensor.lasers.empty();  // as in training
+    tools::applyEgoSpeedOption(sp, ego_speed_max);
     const sim::Simulator simulator(sp);
     sim::RangeImageStatistics sim_stats(info.sensor);
     {

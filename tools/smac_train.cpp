@@ -14,6 +14,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "common/ego_speed_option.h"
 #include "common/group_options.h"
 #include "common/parse_options.h"
 #include "common/progress_bar.h"
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
     std::string out, kitti, preset, shape, sensor_name, scene_path, config_path, real_dir, init, precision;
     std::vector<std::string> finetune;
     int val_scans = 20, width = 0;
-    double sim_share = 0.5, ego_speed_max = sim::SimulatorParams{}.ego_speed_max;
+    double sim_share = 0.5, ego_speed_max = 0.0;
     bool resume = false, randomize = true;
     po::options_description opts("Usage: smac_train --out DIR [--kitti ROOT] [options]");
     opts.add_options()("help,h", "show this help")
@@ -92,8 +93,6 @@ int main(int argc, char** argv) {
         ("init", po::value(&init), "start from this model's weights and architecture (warm start, fine-tuning)")
         ("randomize", po::value(&randomize)->default_value(true),
          "domain randomisation of the simulated scans (sensor height, pitch, roll, laser jitter, drop, remission gain and gamma)")
-        ("ego-speed-max", po::value(&ego_speed_max)->default_value(ego_speed_max),
-         "top ego speed of the simulated scans, m/s (each scan draws one in [0, this]; deskewed like SemanticKITTI's)")
         ("remission-dropout", po::value(&o.augment.remission_dropout)->default_value(0.0),
          "probability that a training scan's remission is replaced by its mean, so that the network also reads shape alone (0-1)")
         ("resume", po::bool_switch(&resume), "continue from DIR/checkpoint.ckpt (exactly)")
@@ -127,6 +126,7 @@ int main(int argc, char** argv) {
         ("log-every", po::value(&o.log_every)->default_value(10), "steps per CSV row")
         ("real", po::value(&real_dir), "SemanticKITTI root of real frames scored at the end (e.g. ../shared/data/semantickitti)");
     tools::addSceneOption(opts, scene_path);
+    tools::addEgoSpeedOption(opts, ego_speed_max);
     tools::GroupOptions group;
     tools::addGroupOptions(opts, group, true);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
@@ -172,12 +172,7 @@ int main(int argc, char** argv) {
     sp.sensor = o.sensor;
     sp.scene = tools::sceneFromOption(scene_path);
     sp.deskew = !o.sensor.lasers.empty();  // a fitted sensor is simulated like SemanticKITTI's deskewed scans
-    if (ego_speed_max != sp.ego_speed_max) {
-      if (!(ego_speed_max >= sp.ego_speed_min && ego_speed_max <= 60.0))
-        throw tools::UsageError{"--ego-speed-max must be in [" + std::to_string(sp.ego_speed_min) + ", 60] m/s"};
-      sp.ego_speed_max = ego_speed_max;
-      o.notes["ego_speed_max"] = std::to_string(ego_speed_max);
-    }
+    if (tools::applyEgoSpeedOption(sp, ego_speed_max)) o.notes["ego_speed_max"] = std::to_string(ego_speed_max);
     if (!scene_path.empty()) {
       // Every knob of the run's scenes, kept with the run (the file named may change later).
       o.notes["scene"] = scene_path;

@@ -142,8 +142,10 @@ std::vector<Firing> sweepFirings(const SensorParams& sensor, std::uint64_t key) 
       const double a = c * step + phase + jitter;
       const double yaw = a > M_PI ? a - 2.0 * M_PI : a;
       const double el = (l.elevation_deg + l.sin_deg * std::sin(yaw) + l.cos_deg * std::cos(yaw)) * M_PI / 180.0;
-      // The sensor spins clockwise (azimuth falling with time) and the sweep starts facing forward.
-      const double turned = std::fmod(2.0 * M_PI - (c * step + phase), 2.0 * M_PI) / (2.0 * M_PI);
+      // The sensor spins clockwise (azimuth falling with time) and the sweep starts facing
+      // backwards, as the spec-sheet sweep and KITTI's scans do (their seam lies behind).
+      const double fired_at = c * step + phase;
+      const double turned = std::clamp((M_PI - (fired_at > M_PI ? fired_at - 2.0 * M_PI : fired_at)) / (2.0 * M_PI), 0.0, 1.0);
       double drop = l.drop_rate;
       if (!l.sector_drop.empty()) {
         const double sector = (yaw + M_PI) / (2.0 * M_PI) * static_cast<double>(l.sector_drop.size());
@@ -196,9 +198,9 @@ SimulatedScan scanScene(const Scene& scene, const SensorParams& sensor, const Sw
     if (poses.size() == 1) return poses[0];
     return poses[std::min<std::size_t>(poses.size() - 1, static_cast<std::size_t>(fire.time * steps))];
   };
-  // Deskewing (as SemanticKITTI's scans are): every point in the sensor frame at the start
-  // of the sweep instead of the frame at its firing time.
-  const Eigen::Affine3f reference_inverse = (scene.egoPoseAt(timing.start) * mount).inverse();
+  // Deskewing (as SemanticKITTI's scans are): every point in the sensor frame at mid-sweep
+  // instead of the frame at its firing time.
+  const Eigen::Affine3f reference_inverse = (scene.egoPoseAt(timing.deskewTime()) * mount).inverse();
   const bool deskew = timing.rolling_shutter && timing.deskew;
 
   const RemissionTransfers transfers(sensor);

@@ -117,6 +117,41 @@ std::vector<LaserElevation> laserElevations(const Cloud& cloud, const std::vecto
   return out;
 }
 
+namespace {
+
+double medianOf(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+LaserSeam laserSeam(const Cloud& cloud, const LaserRun& run, std::size_t window) {
+  // The finite returns of the run, in order, by horizontal range and azimuth.
+  std::vector<double> flat, yaw;
+  for (std::size_t i = run.begin; i < run.end && i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    flat.push_back(std::hypot(static_cast<double>(p.x), static_cast<double>(p.y)));
+    yaw.push_back(std::atan2(static_cast<double>(p.y), static_cast<double>(p.x)));
+  }
+  LaserSeam seam;
+  if (window == 0 || flat.size() < 4 * window) return seam;
+  std::size_t wrap = 0;  // the first return past the wrap at +-pi
+  for (std::size_t i = 1; i < flat.size(); ++i)
+    if (yaw[i - 1] > M_PI / 2 && yaw[i] < -M_PI / 2) wrap = i;
+  if (wrap < window || wrap + window > flat.size()) return seam;
+  const auto median = [&](std::size_t from) {
+    return medianOf(std::vector<double>(flat.begin() + static_cast<std::ptrdiff_t>(from),
+                                        flat.begin() + static_cast<std::ptrdiff_t>(from + window)));
+  };
+  seam.ahead_m = median(0) - median(flat.size() - window);
+  seam.behind_m = median(wrap - window) - median(wrap);
+  seam.valid = true;
+  return seam;
+}
+
 RangeImageStatistics::RangeImageStatistics(const SensorParams& projection, RangeImageStatisticsOptions options)
     : projection_(projection),
       options_(options),
@@ -159,6 +194,14 @@ void RangeImageStatistics::add(const Cloud& cloud, const std::vector<std::uint32
       laser_points_[l] += el[l].points;
       ++laser_count_[l];
     }
+    std::vector<double> ahead, behind;
+    for (std::size_t l = runs.size() - runs.size() / 4; l < runs.size(); ++l) {
+      const LaserSeam seam = laserSeam(cloud, runs[l]);
+      if (!seam.valid) continue;
+      ahead.push_back(seam.ahead_m);
+      behind.push_back(seam.behind_m);
+    }
+    if (!ahead.empty()) seams_.push_back({medianOf(ahead), medianOf(behind)});
     ++laser_scans_;
   }
 

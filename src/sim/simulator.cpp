@@ -66,9 +66,11 @@ std::vector<SimulatedScan> Simulator::sequence(std::uint64_t seed, int count) co
 
 std::vector<Eigen::Matrix4f> Simulator::sequencePoses(std::uint64_t seed, int count) const {
   const Scene scene = sequenceScene(seed, count);
-  const Eigen::Affine3f first_inv = scene.egoPoseAt(0.0).inverse();
+  // The pose of the frame each scan's points are in: mid-sweep when deskewed, else its start.
+  const auto frameTime = [&](int k) { return params_.deskew ? timing(k).deskewTime() : timing(k).start; };
+  const Eigen::Affine3f first_inv = scene.egoPoseAt(frameTime(0)).inverse();
   std::vector<Eigen::Matrix4f> poses;
-  for (int k = 0; k < count; ++k) poses.push_back((first_inv * scene.egoPoseAt(k * params_.scan_period)).matrix());
+  for (int k = 0; k < count; ++k) poses.push_back((first_inv * scene.egoPoseAt(frameTime(k))).matrix());
   return poses;
 }
 

@@ -11,6 +11,7 @@
 #include "pcl_smac/core/range/laser_fit.h"
 #include "pcl_smac/core/range/laser_runs.h"
 #include "pcl_smac/sim/domain_randomization.h"
+#include "pcl_smac/sim/scan_statistics.h"
 #include "pcl_smac/sim/simulator.h"
 
 namespace pcl_smac::sim {
@@ -243,6 +244,38 @@ TEST(FittedSensor, DeskewingMovesPointsOnlyWhenTheEgoMoves) {
   ASSERT_EQ(parked.cloud.size(), parked_deskewed.cloud.size());
   for (std::size_t i = 0; i < parked.cloud.size(); i += 97)
     EXPECT_LT((parked.cloud[i].getVector3fMap() - parked_deskewed.cloud[i].getVector3fMap()).norm(), 1e-3f);
+}
+
+// SemanticKITTI's scans are deskewed to mid-sweep, when the sensor faces forward, and a sweep
+// starts and ends facing backwards: a moving scan's ground rings are continuous ahead and jump by
+// the sweep's travel behind, rear-left (fired first) farther than rear-right (fired last).
+TEST(FittedSensor, DeskewedScansHaveTheirSeamBehindAsKittisDo) {
+  SimulatorParams p = paramsWith(fittedSensor());
+  p.ego_speed_min = p.ego_speed_max = 10.0;  // 1 m per sweep
+  p.deskew = true;
+  const Cloud cloud = Simulator(p).scan(7).cloud;
+  RangeImageStatistics statistics(p.sensor);
+  statistics.add(cloud, {}, ClassConfig::loadDefault());
+  ASSERT_EQ(statistics.seams().size(), 1u);
+  EXPECT_LT(std::abs(statistics.seams()[0].ahead_m), 0.15);
+  EXPECT_NEAR(statistics.seams()[0].behind_m, 1.0, 0.3);
+  // The frame is the one at mid-sweep: returns ahead stay where they were fired from, those
+  // behind move by half a sweep's travel (0.5 m), forwards or backwards.
+  p.deskew = false;
+  p.rolling_shutter = true;  // the same firing times, each point in its own firing's frame
+  const Cloud raw = Simulator(p).scan(7).cloud;
+  ASSERT_EQ(raw.size(), cloud.size());
+  double ahead = 0.0, behind = 0.0;
+  int n_ahead = 0, n_behind = 0;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const double yaw = std::abs(std::atan2(raw[i].y, raw[i].x)), moved = (raw[i].getVector3fMap() - cloud[i].getVector3fMap()).norm();
+    if (yaw < 0.1) ahead += moved, ++n_ahead;
+    if (yaw > M_PI - 0.1) behind += moved, ++n_behind;
+  }
+  ASSERT_GT(n_ahead, 100);
+  ASSERT_GT(n_behind, 100);
+  EXPECT_LT(ahead / n_ahead, 0.05);
+  EXPECT_NEAR(behind / n_behind, 0.5, 0.1);
 }
 
 TEST(FittedSensor, DomainRandomisationIsDeterministicAndBounded) {

@@ -73,6 +73,33 @@ TEST(LaserElevations, MedianAndSpreadOfEachLaser) {
   }
 }
 
+// One laser's ring at elevation 0 (horizontal range = range), swept as a KITTI .bin stores it,
+// whose range grows by 1 m over the sweep from the azimuth `start_deg` on: the seam is there.
+Cloud ringWithSeamAt(double start_deg) {
+  Cloud c;
+  for (int i = 0; i < 400; ++i) {
+    const double u = (i + 0.5) * 360.0 / 400;
+    const double az = u < 180.0 ? u : u - 360.0;
+    c.push_back(polarPoint(10.0 + std::fmod(u - start_deg + 720.0, 360.0) / 360.0, az, 0.0));
+  }
+  return c;
+}
+
+TEST(LaserSeam, FindsTheJumpAheadOrBehind) {
+  const LaserRun run{0, 400};
+  const LaserSeam ahead = laserSeam(ringWithSeamAt(0.0), run);  // first 10.0 m, last 11.0 m
+  ASSERT_TRUE(ahead.valid);
+  EXPECT_NEAR(ahead.ahead_m, -1.0, 0.05);
+  EXPECT_NEAR(ahead.behind_m, 0.0, 0.05);
+  const LaserSeam behind = laserSeam(ringWithSeamAt(180.0), run);  // 11.0 m before the wrap, 10.0 after
+  ASSERT_TRUE(behind.valid);
+  EXPECT_NEAR(behind.ahead_m, 0.0, 0.05);
+  EXPECT_NEAR(behind.behind_m, 1.0, 0.05);
+  // Half a sweep (no wrap behind) has no seam; nor has a run shorter than the windows.
+  EXPECT_FALSE(laserSeam(ringWithSeamAt(0.0), LaserRun{0, 200}).valid);
+  EXPECT_FALSE(laserSeam(ringWithSeamAt(0.0), LaserRun{190, 215}).valid);
+}
+
 TEST(RangeImageStatistics, FillProfileOfAKnownImage) {
   const SensorParams s = smallSensor();
   const ClassConfig config = ClassConfig::loadDefault();

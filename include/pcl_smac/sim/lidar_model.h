@@ -19,9 +19,13 @@ struct SweepTiming {
   double start = 0.0;          ///< Scene time at the first column (seconds).
   double period = 0.1;         ///< Duration of one revolution (HDL-64E: 10 Hz).
   bool rolling_shutter = false;  ///< Columns fired over the sweep (ego and things move) instead of at once.
-  /// With a rolling shutter: every point in the sensor frame at the start of the sweep
-  /// (ego motion compensated, as in SemanticKITTI) instead of the frame at its firing time.
+  /// With a rolling shutter: every point in the sensor frame at mid-sweep (ego motion
+  /// compensated, as in SemanticKITTI) instead of the frame at its firing time. A sweep starts
+  /// and ends facing backwards, so mid-sweep is when the sensor faces forward: KITTI's camera
+  /// trigger and pose time, and the seam of a moving scan lies behind the vehicle.
   bool deskew = false;
+  /// Scene time of the frame that deskewed points are expressed in.
+  double deskewTime() const { return start + 0.5 * period; }
 };
 
 /// Scans `scene` from the ego pose with `sensor`. Points are in the sensor frame as KITTI

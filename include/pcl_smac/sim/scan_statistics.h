@@ -100,6 +100,27 @@ struct LaserElevation {
 /// The elevation of each run (laser) of a cloud; a run without finite points has points 0.
 std::vector<LaserElevation> laserElevations(const Cloud& cloud, const std::vector<LaserRun>& runs);
 
+/// Where one laser's sweep closes. A run in laser order starts facing forward with the azimuth
+/// rising, wraps at +-pi behind and ends facing forward again; `ahead_m` is the horizontal range
+/// of its first returns less that of its last ones (either side of forward), `behind_m` that of
+/// its returns just before the wrap (behind, left) less those just after it (behind, right),
+/// each the median of `window` returns. A scan deskewed while the sensor moves has its ground
+/// rings jump by the sweep's travel where the sweep starts and ends. `valid` is false when the
+/// run has no wrap with `window` finite returns on either side of it and of its ends.
+struct LaserSeam {
+  double ahead_m = 0.0;
+  double behind_m = 0.0;
+  bool valid = false;
+};
+LaserSeam laserSeam(const Cloud& cloud, const LaserRun& run, std::size_t window = 10);
+
+/// Seam of one scan: the medians of laserSeam over its lowest quarter of lasers (the rings on
+/// the ground around the vehicle), over the lasers with a valid seam.
+struct ScanSeam {
+  double ahead_m = 0.0;
+  double behind_m = 0.0;
+};
+
 /// Returned and dropped rays of one range bin (see RangeImageStatistics::rayDrop).
 struct RayDropBin {
   std::size_t returned = 0;
@@ -146,6 +167,7 @@ struct RangeImageStatisticsOptions {
 ///  - fill: the share of occupied pixels of the projection, per row and over the image;
 ///  - per laser: the median and standard deviation of each laser's elevation over its
 ///    sweep, averaged over the scans (lasers found with splitLaserRuns);
+///  - per scan: where the sweep closes (ScanSeam), ahead and behind;
 ///  - remission: a histogram over all points, and per train class of labelled scans, with
 ///    the share of zero returns per class;
 ///  - ray drop by range, in the range image: a run of at most drop_max_gap empty pixels in
@@ -184,6 +206,8 @@ class RangeImageStatistics {
   std::size_t laserScans() const { return laser_scans_; }
   /// Per laser, the median and standard deviation averaged over laserScans() (points summed).
   std::vector<LaserElevation> laserElevations() const;
+  /// The seam of each of laserScans() that has one (see ScanSeam).
+  const std::vector<ScanSeam>& seams() const { return seams_; }
 
   const Histogram& remission() const { return all_remission_; }
   /// Remission over all points of each range bin (options().remission_range_bin_width).
@@ -213,6 +237,7 @@ class RangeImageStatistics {
   RangeImage first_image_;
   std::vector<double> median_sum_, std_sum_;
   std::vector<std::size_t> laser_points_, laser_count_;
+  std::vector<ScanSeam> seams_;
   Histogram all_remission_;
   std::vector<Histogram> range_remission_;
   std::map<int, Histogram> class_remission_;

@@ -27,8 +27,8 @@ struct SimulatorParams {
   /// sensor's motion distortion); off by default (every column at the same instant).
   bool rolling_shutter = false;
   /// Ego-motion compensation as in SemanticKITTI: columns fire over the sweep and every
-  /// point is expressed in the sensor frame at the start of the sweep (implies the rolling
-  /// shutter's firing times; moving things stay distorted, as in real deskewed scans).
+  /// point is expressed in the sensor frame at mid-sweep, when it faces forward (implies the
+  /// rolling shutter's firing times; moving things stay distorted, as in real deskewed scans).
   bool deskew = false;
   double scan_period = 0.1;     ///< Seconds per revolution (and between sequence frames).
   double ego_speed_min = 0.0;   ///< Ego speed range, m/s; each seed draws one speed.
