@@ -60,6 +60,20 @@ inline pcl::PointXYZI polarPoint(double r, double az_deg, double el_deg, float i
   return p;
 }
 
+/// One sweep per elevation (degrees, top to bottom) of `points` points at range 10 m, in laser
+/// order as a KITTI .bin stores them: each sweeps the azimuth once, counter-clockwise from the
+/// front (0 -> 180, -180 -> 0). A laser's elevation is its own plus amplitude * sin(azimuth).
+inline pcl_smac::Cloud laserOrderCloud(const std::vector<double>& elevations_deg, int points, double amplitude) {
+  pcl_smac::Cloud c;
+  for (const double el : elevations_deg)
+    for (int i = 0; i < points; ++i) {
+      const double u = (i + 0.5) * 360.0 / points;
+      const double az = u < 180.0 ? u : u - 360.0;
+      c.push_back(polarPoint(10.0, az, el + amplitude * std::sin(az * M_PI / 180.0)));
+    }
+  return c;
+}
+
 /// A cloud built point by point from polar coordinates, with a ground-truth label per point.
 struct LabelledScan {
   pcl_smac::Cloud cloud;

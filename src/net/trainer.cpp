@@ -131,8 +131,12 @@ Batch Trainer::makeBatch(int step) {
     const std::uint64_t index =
         (static_cast<std::uint64_t>(step) * items + b) / static_cast<std::uint64_t>(opt_.scan_reuse);
     auto rng = stepRng(opt_.seed, step, b);
-    const LabeledScan scan = augment(scanAt(index), opt_.augment, rng);
-    const RangeImage image = projection_.project(scan.cloud);
+    const LabeledScan raw = scanAt(index);
+    // Laser rows come from the runs of the scan as stored: turning and mirroring keep the
+    // point order, not the azimuth where each run starts.
+    const std::vector<LaserRun> runs = opt_.sensor.laser_rows ? splitLaserRuns(raw.cloud) : std::vector<LaserRun>();
+    const LabeledScan scan = augment(raw, opt_.augment, rng);
+    const RangeImage image = projection_.project(scan.cloud, runs);
     TrainingExample ex = makeExample(image, scan, classes_);
     if (opt_.crop_width > 0 && opt_.crop_width < ex.width) {
       ex = cropColumns(ex, chooseCropColumn(ex, opt_.crop_width, opt_.class_crop_share, rng), opt_.crop_width);

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -102,6 +103,47 @@ TEST(RangeProjection, IntensityScaleApplies) {
   c.push_back(polarPoint(10, 0.0, -5.0, 255.0f));
   const RangeImage img = RangeProjection(s).project(c);
   EXPECT_NEAR(img.remission[img.point_pixel[0]], 1.0f, 1e-6);
+}
+
+namespace {
+
+// The rows the points [from, to) of a projected cloud landed in.
+std::set<int> rowsOf(const RangeImage& img, std::size_t from, std::size_t to) {
+  std::set<int> rows;
+  for (std::size_t i = from; i < to; ++i) rows.insert(img.point_pixel[i] / img.width);
+  return rows;
+}
+
+}  // namespace
+
+TEST(RangeProjection, LaserRowsKeepEachLaserInTheRowOfItsMedianElevation) {
+  SensorParams s = tinySensor();
+  // Four lasers at the rows' centres, each wandering +-7 deg over its sweep: across two rows.
+  const Cloud cloud = pcl_smac_test::laserOrderCloud({5.0, -5.0, -15.0, -25.0}, 400, 7.0);
+  const RangeImage by_elevation = RangeProjection(s).project(cloud);
+  s.laser_rows = true;
+  const RangeProjection by_laser(s);
+  const RangeImage image = by_laser.project(cloud);
+  for (int l = 0; l < 4; ++l) {
+    const std::size_t from = 400u * l, to = from + 400u;
+    EXPECT_GT(rowsOf(by_elevation, from, to).size(), 1u) << l;
+    EXPECT_EQ(rowsOf(image, from, to), std::set<int>{l}) << l;
+  }
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    EXPECT_EQ(image.point_pixel[i] % image.width, by_elevation.point_pixel[i] % image.width) << i;  // columns kept
+  // Turned about z, the cloud no longer splits into four runs where the azimuth passes 0: rows
+  // by elevation; with the runs found before the turn, by laser again.
+  Cloud turned = cloud;
+  const float c = std::cos(1.0f), sn = std::sin(1.0f);
+  for (auto& p : turned.points) {
+    const float x = p.x, y = p.y;
+    p.x = c * x - sn * y;
+    p.y = sn * x + c * y;
+  }
+  EXPECT_EQ(by_laser.project(turned).point_pixel, RangeProjection(tinySensor()).project(turned).point_pixel);
+  const RangeImage given = by_laser.project(turned, splitLaserRuns(cloud));
+  for (int l = 0; l < 4; ++l) EXPECT_EQ(rowsOf(given, 400u * l, 400u * l + 400u), std::set<int>{l}) << l;
+  EXPECT_THROW(by_laser.project(turned, {{0, 400}, {400, 800}, {800, 1200}, {1200, 1601}}), Error);
 }
 
 TEST(RangeProjection, EmptyCloudGivesAnEmptyImage) {

@@ -161,11 +161,15 @@ TEST(SensorCalibration, DropRunLengthIsWrittenOnlyWhenSetAndReadsBack) {
   const std::string text((std::istreambuf_iterator<char>(plain)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text.find("drop_run_length"), std::string::npos);  // files of sensors without runs stay as they were
   EXPECT_EQ(text.find("remission_parity"), std::string::npos);
+  EXPECT_EQ(text.find("laser_rows"), std::string::npos);
+  EXPECT_FALSE(SensorParams::load(dir.file("plain.yaml")).laser_rows);
   s.drop_run_length = 8.5;
   s.remission_parity = 0.1;
+  s.laser_rows = true;
   writeSensorFile(dir.file("runs.yaml"), s);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 8.5);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).remission_parity, 0.1);
+  EXPECT_TRUE(SensorParams::load(dir.file("runs.yaml")).laser_rows);
 }
 
 TEST(SensorCalibration, LaserRemissionGainsReadBackAndAreWrittenOnlyWhenSet) {

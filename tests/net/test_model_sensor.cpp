@@ -34,6 +34,7 @@ SensorParams fittedSensor() {
   s.drop_run_length = 8.7;
   s.remission_parity = 0.097;
   s.intensity_scale = 0.5;
+  s.laser_rows = true;
   for (int i = 0; i < s.height; ++i) {
     LaserGeometry l;
     l.elevation_deg = 2.5 - 0.41 * i + 1e-13 * i;
@@ -68,6 +69,7 @@ void expectSameSensor(const SensorParams& a, const SensorParams& b) {
   EXPECT_EQ(a.drop_run_length, b.drop_run_length);
   EXPECT_EQ(a.remission_parity, b.remission_parity);
   EXPECT_EQ(a.intensity_scale, b.intensity_scale);
+  EXPECT_EQ(a.laser_rows, b.laser_rows);
   EXPECT_EQ(a.beam_elevations_deg, b.beam_elevations_deg);
   ASSERT_EQ(a.lasers.size(), b.lasers.size());
   for (std::size_t i = 0; i < a.lasers.size(); ++i) {
@@ -174,6 +176,8 @@ TEST(ModelSensor, MalformedSensorFieldsAreErrorsNamingTheFile) {
   expectErrorContaining(
       [&] { parseModel(withHeaderLine(bytes, "sensor_remission_by_range", "sensor_remission_by_range 2.5,0.9,1.5"), "m.smac"); },
       "m.smac", "zero must be within");
+  expectErrorContaining([&] { parseModel(withHeaderLine(bytes, "sensor_laser_rows", "sensor_laser_rows 2"), "m.smac"); },
+                        "m.smac", "sensor_laser_rows must be 0 or 1");
   // Fewer lasers than image rows: the sensor's own check, reported against the file.
   expectErrorContaining([&] { parseModel(withHeaderLine(bytes, "sensor_height", "sensor_height 65"), "m.smac"); },
                         "m.smac", "model header");

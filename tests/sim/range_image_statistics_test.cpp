@@ -30,18 +30,11 @@ double rowCentre(const SensorParams& s, int row) {
 }
 double columnCentre(const SensorParams& s, int col) { return -((col + 0.5) / s.width * 2.0 - 1.0) * 180.0; }
 
-// `lasers` sweeps of `points` points in laser order as a KITTI .bin stores them: each
-// sweeps the azimuth once, counter-clockwise from the front (0 -> 180, -180 -> 0).
-// Laser l's elevation is rowCentre(l) + amplitude * sin(azimuth).
+// `lasers` sweeps in laser order (pcl_smac_test::laserOrderCloud), laser l at rowCentre(l).
 Cloud laserOrderCloud(const SensorParams& s, int lasers, int points, double amplitude) {
-  Cloud c;
-  for (int l = 0; l < lasers; ++l)
-    for (int i = 0; i < points; ++i) {
-      const double u = (i + 0.5) * 360.0 / points;
-      const double az = u < 180.0 ? u : u - 360.0;
-      c.push_back(polarPoint(10.0, az, rowCentre(s, l) + amplitude * std::sin(az * M_PI / 180.0)));
-    }
-  return c;
+  std::vector<double> elevations;
+  for (int l = 0; l < lasers; ++l) elevations.push_back(rowCentre(s, l));
+  return pcl_smac_test::laserOrderCloud(elevations, points, amplitude);
 }
 
 TEST(LaserRunsOrder, SplitsACloudInLaserOrderIntoItsLasers) {

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "pcl_smac/core/error.h"
+#include "pcl_smac/core/range/laser_runs.h"
 #include "pcl_smac/core/pipeline/threads.h"
 
 namespace pcl_smac {
@@ -30,20 +31,46 @@ RangeProjection::RangeProjection(SensorParams sensor, ChannelNormalization norma
   sensor_.validate();
 }
 
+int RangeProjection::rowOf(float pitch) const {
+  const float fov_up = static_cast<float>(sensor_.fov_up_deg / 180.0 * M_PI);
+  const float fov_down = static_cast<float>(sensor_.fov_down_deg / 180.0 * M_PI);
+  const float fov = std::fabs(fov_down) + std::fabs(fov_up);
+  const float py = (1.0f - (pitch + std::fabs(fov_down)) / fov) * static_cast<float>(sensor_.height);
+  return static_cast<int>(std::floor(py));
+}
+
+void RangeProjection::assignLaserRows(const Cloud& cloud, const std::vector<LaserRun>& runs, RangeImage& img) const {
+  if (static_cast<int>(runs.size()) != sensor_.height) return;  // not in laser order: by elevation
+  std::vector<float> pitch;
+  for (const LaserRun& run : runs) {
+    pitch.clear();
+    if (run.end > cloud.size() || run.begin > run.end) throw Error("RangeProjection: a laser run lies outside the cloud");
+    for (std::size_t i = run.begin; i < run.end; ++i) {
+      if (img.point_pixel[i] < 0) continue;
+      const auto& p = cloud[i];
+      pitch.push_back(std::asin(std::clamp(p.z / std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), -1.0f, 1.0f)));
+    }
+    if (pitch.empty()) continue;
+    const auto mid = pitch.begin() + static_cast<std::ptrdiff_t>(pitch.size() / 2);
+    std::nth_element(pitch.begin(), mid, pitch.end());
+    const int row = std::clamp(rowOf(*mid), 0, sensor_.height - 1);
+    for (std::size_t i = run.begin; i < run.end; ++i) {
+      const std::int32_t px = img.point_pixel[i];
+      if (px >= 0) img.point_pixel[i] = static_cast<std::int32_t>(img.index(row, px % img.width));
+    }
+  }
+}
+
 bool RangeProjection::pixelOf(float x, float y, float z, int& row, int& col, bool* out_of_fov) const {
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return false;
   // float32 arithmetic throughout, as the reference (numpy on float32 scans) does.
   const float depth = std::sqrt(x * x + y * y + z * z);
   if (!(depth > 0.0f) || !std::isfinite(depth)) return false;
-  const float fov_up = static_cast<float>(sensor_.fov_up_deg / 180.0 * M_PI);
-  const float fov_down = static_cast<float>(sensor_.fov_down_deg / 180.0 * M_PI);
-  const float fov = std::fabs(fov_down) + std::fabs(fov_up);
   const float yaw = -std::atan2(y, x);
   const float pitch = std::asin(std::clamp(z / depth, -1.0f, 1.0f));
   const float px = 0.5f * (yaw / static_cast<float>(M_PI) + 1.0f) * static_cast<float>(sensor_.width);
-  const float py = (1.0f - (pitch + std::fabs(fov_down)) / fov) * static_cast<float>(sensor_.height);
   const int c = static_cast<int>(std::floor(px));
-  const int r = static_cast<int>(std::floor(py));
+  const int r = rowOf(pitch);
   if (out_of_fov) *out_of_fov = r < 0 || r > sensor_.height - 1;
   col = std::clamp(c, 0, sensor_.width - 1);
   row = std::clamp(r, 0, sensor_.height - 1);
@@ -51,6 +78,10 @@ bool RangeProjection::pixelOf(float x, float y, float z, int& row, int& col, boo
 }
 
 RangeImage RangeProjection::project(const Cloud& cloud, int threads) const {
+  return project(cloud, sensor_.laser_rows ? splitLaserRuns(cloud) : std::vector<LaserRun>(), threads);
+}
+
+RangeImage RangeProjection::project(const Cloud& cloud, const std::vector<LaserRun>& runs, int threads) const {
   RangeImage img;
   img.height = sensor_.height;
   img.width = sensor_.width;
@@ -86,6 +117,7 @@ RangeImage RangeProjection::project(const Cloud& cloud, int threads) const {
   }
   img.skipped_points += skipped;
   img.out_of_fov_points += out_of_fov;
+  if (sensor_.laser_rows) assignLaserRows(cloud, runs, img);
   std::vector<std::int32_t> valid;
   valid.reserve(N - skipped);
   for (std::size_t i = 0; i < N; ++i)

@@ -93,6 +93,13 @@ struct SensorParams {
   /// transfer. A real HDL-64E's consecutive returns alternate so (smac_fit_sensor); 0: none.
   double remission_parity = 0.0;
   double intensity_scale = 1.0;   ///< Multiplies stored intensity to get remission in [0,1].
+  /// Projection: when a cloud splits into exactly `height` laser runs (points in laser order,
+  /// as KITTI's .bin files and the simulator store them; splitLaserRuns), every point of a
+  /// laser goes to the row of that laser's median elevation in the scan instead of the row of
+  /// its own elevation; columns are unchanged. A real laser's elevation wanders over several
+  /// rows within a sweep (deskewing, tilt); so each laser keeps one row. Other clouds are
+  /// projected by elevation.
+  bool laser_rows = false;
   /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
   std::vector<LaserGeometry> lasers;
   /// Remission transfer by raw semantic id (simulator); classes without one keep the raw model.
