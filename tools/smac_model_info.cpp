@@ -33,6 +33,8 @@ void printInfo(const std::string& path, net::LoadedModel& m) {
   std::printf("    simulated as: %zu fitted lasers%s, %zu remission transfers, mount %.3g m, range %.3g-%.3g m\n",
               s.lasers.size(), !s.lasers.empty() && !s.lasers.front().sector_drop.empty() ? " with sector drop" : "",
               s.remission_transfer.size(), s.mount_height, s.min_range, s.max_range);
+  std::printf("    projection: %s\n", s.laser_rows ? "laser rows (each laser in the row of its median elevation)"
+                                                    : "by elevation");
   std::printf("  input normalisation (range, x, y, z, remission): mean");
   for (float v : i.normalization.mean) std::printf(" %.4g", v);
   std::printf(", std");

@@ -1,6 +1,7 @@
 // Runs the built smac_model_info on the shipped model: the description names the sensor it
-// was trained on; a copy restamped with a sensor of the same image carries that sensor, and
-// a sensor of another image width is refused without writing anything; a copy with another
+// was trained on and its projection (laser rows); a copy restamped with a sensor of the same
+// image carries that sensor (and its projection), and a sensor of another image width is
+// refused without writing anything; a copy with another
 // remission input or other BatchNorm statistics says so, and unknown values are refused.
 #include <filesystem>
 #include <fstream>
@@ -34,6 +35,7 @@ TEST(SmacModelInfo, DescribesTheShippedModelAndRestampsItsSensor) {
   const auto info = runTool("smac_model_info", {kModel});
   ASSERT_EQ(info.exit_code, 0) << info.output;
   EXPECT_TRUE(contains(info.output, "64 fitted lasers")) << info.output;
+  EXPECT_TRUE(contains(info.output, "projection: laser rows")) << info.output;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(info.output, m, std::regex("64 x ([0-9]+) image"))) << info.output;
   const int width = std::stoi(m[1]);
@@ -45,6 +47,7 @@ TEST(SmacModelInfo, DescribesTheShippedModelAndRestampsItsSensor) {
   const auto after = runTool("smac_model_info", {copy});
   ASSERT_EQ(after.exit_code, 0) << after.output;
   EXPECT_TRUE(contains(after.output, "0 fitted lasers")) << after.output;
+  EXPECT_TRUE(contains(after.output, "projection: by elevation")) << after.output;
   EXPECT_TRUE(contains(after.output, "64 x " + std::to_string(width) + " image")) << after.output;
   EXPECT_TRUE(contains(after.output, "sensor_restamped: ")) << after.output;
 
