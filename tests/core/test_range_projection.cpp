@@ -146,6 +146,26 @@ TEST(RangeProjection, LaserRowsKeepEachLaserInTheRowOfItsMedianElevation) {
   EXPECT_THROW(by_laser.project(turned, {{0, 400}, {400, 800}, {800, 1200}, {1200, 1601}}), Error);
 }
 
+TEST(RangeProjection, LaserRowsByRankGiveEveryLaserItsOwnRowInElevationOrder) {
+  SensorParams s = tinySensor();
+  s.laser_rows = true;
+  // Lasers 0 and 2 share row 0 by their medians (+5, +2 deg) and row 1 (0..-10 deg) has none;
+  // the run order is not the elevation order.
+  const Cloud cloud = pcl_smac_test::laserOrderCloud({5.0, -25.0, 2.0, -15.0}, 400, 0.5);
+  const RangeImage by_median = RangeProjection(s).project(cloud);
+  EXPECT_EQ(rowsOf(by_median, 0, 400), std::set<int>{0});
+  EXPECT_EQ(rowsOf(by_median, 800, 1200), std::set<int>{0});
+  s.laser_rows_by_rank = true;
+  const RangeImage by_rank = RangeProjection(s).project(cloud);
+  const int expected_row[4] = {0, 3, 1, 2};
+  for (int l = 0; l < 4; ++l)
+    EXPECT_EQ(rowsOf(by_rank, 400u * l, 400u * l + 400u), std::set<int>{expected_row[l]}) << l;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    EXPECT_EQ(by_rank.point_pixel[i] % by_rank.width, by_median.point_pixel[i] % by_median.width) << i;
+  // No pixel lost to a shared row: every row holds one laser's points.
+  EXPECT_LT(by_rank.lost_points.size(), by_median.lost_points.size());
+}
+
 TEST(RangeProjection, EmptyCloudGivesAnEmptyImage) {
   const RangeImage img = RangeProjection(tinySensor()).project(Cloud());
   EXPECT_EQ(img.pixelCount(), 32u);

@@ -170,6 +170,11 @@ TEST(SensorCalibration, DropRunLengthIsWrittenOnlyWhenSetAndReadsBack) {
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 8.5);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).remission_parity, 0.1);
   EXPECT_TRUE(SensorParams::load(dir.file("runs.yaml")).laser_rows);
+  EXPECT_FALSE(SensorParams::load(dir.file("runs.yaml")).laser_rows_by_rank);
+  s.laser_rows_by_rank = true;
+  writeSensorFile(dir.file("rank.yaml"), s);
+  EXPECT_TRUE(SensorParams::load(dir.file("rank.yaml")).laser_rows);
+  EXPECT_TRUE(SensorParams::load(dir.file("rank.yaml")).laser_rows_by_rank);
 }
 
 TEST(SensorCalibration, LaserRemissionGainsReadBackAndAreWrittenOnlyWhenSet) {

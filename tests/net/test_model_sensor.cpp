@@ -70,6 +70,7 @@ void expectSameSensor(const SensorParams& a, const SensorParams& b) {
   EXPECT_EQ(a.remission_parity, b.remission_parity);
   EXPECT_EQ(a.intensity_scale, b.intensity_scale);
   EXPECT_EQ(a.laser_rows, b.laser_rows);
+  EXPECT_EQ(a.laser_rows_by_rank, b.laser_rows_by_rank);
   EXPECT_EQ(a.beam_elevations_deg, b.beam_elevations_deg);
   ASSERT_EQ(a.lasers.size(), b.lasers.size());
   for (std::size_t i = 0; i < a.lasers.size(); ++i) {
@@ -128,6 +129,10 @@ TEST(ModelSensor, AFittedSensorReadsBackExactly) {
   SmacNet net(info.config);
   saveModel(path, net, info);
   expectSameSensor(sensor, readModel(path).info.sensor);
+  SensorParams by_rank = sensor;
+  by_rank.laser_rows_by_rank = true;
+  saveModel(path, net, infoWith(by_rank));
+  expectSameSensor(by_rank, readModel(path).info.sensor);
 }
 
 TEST(ModelSensor, TheInstalledFittedPresetAtAnotherWidthKeepsItsLasers) {
@@ -176,8 +181,8 @@ TEST(ModelSensor, MalformedSensorFieldsAreErrorsNamingTheFile) {
   expectErrorContaining(
       [&] { parseModel(withHeaderLine(bytes, "sensor_remission_by_range", "sensor_remission_by_range 2.5,0.9,1.5"), "m.smac"); },
       "m.smac", "zero must be within");
-  expectErrorContaining([&] { parseModel(withHeaderLine(bytes, "sensor_laser_rows", "sensor_laser_rows 2"), "m.smac"); },
-                        "m.smac", "sensor_laser_rows must be 0 or 1");
+  expectErrorContaining([&] { parseModel(withHeaderLine(bytes, "sensor_laser_rows", "sensor_laser_rows 3"), "m.smac"); },
+                        "m.smac", "sensor_laser_rows must be 0, 1 or 2");
   // Fewer lasers than image rows: the sensor's own check, reported against the file.
   expectErrorContaining([&] { parseModel(withHeaderLine(bytes, "sensor_height", "sensor_height 65"), "m.smac"); },
                         "m.smac", "model header");

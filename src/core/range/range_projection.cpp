@@ -41,8 +41,11 @@ int RangeProjection::rowOf(float pitch) const {
 
 void RangeProjection::assignLaserRows(const Cloud& cloud, const std::vector<LaserRun>& runs, RangeImage& img) const {
   if (static_cast<int>(runs.size()) != sensor_.height) return;  // not in laser order: by elevation
+  // Each laser's median elevation (NaN: no projected point).
+  std::vector<float> median(runs.size(), std::numeric_limits<float>::quiet_NaN());
   std::vector<float> pitch;
-  for (const LaserRun& run : runs) {
+  for (std::size_t l = 0; l < runs.size(); ++l) {
+    const LaserRun& run = runs[l];
     pitch.clear();
     if (run.end > cloud.size() || run.begin > run.end) throw Error("RangeProjection: a laser run lies outside the cloud");
     for (std::size_t i = run.begin; i < run.end; ++i) {
@@ -53,7 +56,25 @@ void RangeProjection::assignLaserRows(const Cloud& cloud, const std::vector<Lase
     if (pitch.empty()) continue;
     const auto mid = pitch.begin() + static_cast<std::ptrdiff_t>(pitch.size() / 2);
     std::nth_element(pitch.begin(), mid, pitch.end());
-    const int row = std::clamp(rowOf(*mid), 0, sensor_.height - 1);
+    median[l] = *mid;
+  }
+  // The row of each laser: its median's, or (by rank) its place in descending median order,
+  // ties to the earlier run.
+  std::vector<int> laser_row(runs.size(), -1);
+  if (sensor_.laser_rows_by_rank) {
+    std::vector<std::size_t> order;
+    for (std::size_t l = 0; l < runs.size(); ++l)
+      if (!std::isnan(median[l])) order.push_back(l);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return median[a] > median[b]; });
+    for (std::size_t k = 0; k < order.size(); ++k) laser_row[order[k]] = static_cast<int>(k);
+  } else {
+    for (std::size_t l = 0; l < runs.size(); ++l)
+      if (!std::isnan(median[l])) laser_row[l] = std::clamp(rowOf(median[l]), 0, sensor_.height - 1);
+  }
+  for (std::size_t l = 0; l < runs.size(); ++l) {
+    const LaserRun& run = runs[l];
+    const int row = laser_row[l];
+    if (row < 0) continue;
     for (std::size_t i = run.begin; i < run.end; ++i) {
       const std::int32_t px = img.point_pixel[i];
       if (px >= 0) img.point_pixel[i] = static_cast<std::int32_t>(img.index(row, px % img.width));

@@ -114,7 +114,11 @@ SensorParams SensorParams::load(const std::string& path) {
     get("drop_run_length", s.drop_run_length);
     get("remission_parity", s.remission_parity);
     get("intensity_scale", s.intensity_scale);
-    get("laser_rows", s.laser_rows);
+    if (root["laser_rows"] && root["laser_rows"].IsScalar() && root["laser_rows"].as<std::string>() == "rank") {
+      s.laser_rows = s.laser_rows_by_rank = true;  // laser_rows: rank
+    } else {
+      get("laser_rows", s.laser_rows);
+    }
     readSensorCalibration(root, s);
   } catch (const YAML::Exception& e) {
     throw fileError(path, std::string("bad sensor field: ") + e.what());

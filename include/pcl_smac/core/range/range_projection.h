@@ -99,7 +99,8 @@ class RangeProjection {
  private:
   /// The unclamped row of an elevation (radians).
   int rowOf(float pitch) const;
-  /// With sensor().laser_rows: moves each laser's projected points to its median's row.
+  /// With sensor().laser_rows: moves each laser's projected points to its median's row (or,
+  /// with laser_rows_by_rank, to the laser's rank by median elevation).
   void assignLaserRows(const Cloud& cloud, const std::vector<LaserRun>& runs, RangeImage& img) const;
   SensorParams sensor_;
   ChannelNormalization norm_;

@@ -100,6 +100,11 @@ struct SensorParams {
   /// rows within a sweep (deskewing, tilt); so each laser keeps one row. Other clouds are
   /// projected by elevation.
   bool laser_rows = false;
+  /// With laser_rows: a laser's row is its rank among the scan's lasers by median elevation
+  /// (the highest laser row 0), one laser per row ("scan unfolding"), instead of the row of its
+  /// median. No row is then shared by two lasers or left empty, whatever small offsets move a
+  /// laser's median across a row boundary. Lasers without a projected point take no row.
+  bool laser_rows_by_rank = false;
   /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
   std::vector<LaserGeometry> lasers;
   /// Remission transfer by raw semantic id (simulator); classes without one keep the raw model.
