@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     std::string out, kitti, preset, shape, sensor_name, scene_path, config_path, real_dir, init, precision;
     std::vector<std::string> finetune;
     int val_scans = 20, width = 0;
-    double sim_share = 0.5, ego_speed_max = 0.0;
+    double sim_share = 0.5, ego_speed_max = 0.0, laser_gain_jitter = 0.0;
     bool resume = false, randomize = true;
     po::options_description opts("Usage: smac_train --out DIR [--kitti ROOT] [options]");
     opts.add_options()("help,h", "show this help")
@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
         ("init", po::value(&init), "start from this model's weights and architecture (warm start, fine-tuning)")
         ("randomize", po::value(&randomize)->default_value(true),
          "domain randomisation of the simulated scans (sensor height, pitch, roll, laser jitter, drop, remission gain and gamma)")
+        ("laser-gain-jitter", po::value(&laser_gain_jitter)->default_value(0.0),
+         "with --randomize: each laser's remission gain of a fitted sensor * (1 +- this), per scan (0-0.9)")
         ("remission-dropout", po::value(&o.augment.remission_dropout)->default_value(0.0),
          "probability that a training scan's remission is replaced by its mean, so that the network also reads shape alone (0-1)")
         ("resume", po::bool_switch(&resume), "continue from DIR/checkpoint.ckpt (exactly)")
@@ -140,6 +142,8 @@ int main(int argc, char** argv) {
     if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
       throw fileError(out, "exists and is not a directory; --out names the run directory");
     o.out_dir = out;
+    if (!(laser_gain_jitter >= 0 && laser_gain_jitter <= 0.9))
+      throw tools::UsageError{"--laser-gain-jitter must be in [0, 0.9], not " + std::to_string(laser_gain_jitter)};
     if (!(o.augment.remission_dropout >= 0 && o.augment.remission_dropout <= 1))
       throw tools::UsageError{"--remission-dropout is a probability in [0, 1], not " +
                               std::to_string(o.augment.remission_dropout)};
@@ -180,7 +184,14 @@ int main(int argc, char** argv) {
       sim::writeSceneFile((std::filesystem::path(out) / "scene.yaml").string(), sp.scene,
                           {"scene knobs of this run (smac_train --scene " + scene_path + ")"});
     }
-    const sim::DomainRandomization dr = randomize ? sim::DomainRandomization{} : sim::DomainRandomization::none();
+    sim::DomainRandomization dr = randomize ? sim::DomainRandomization{} : sim::DomainRandomization::none();
+    if (randomize && laser_gain_jitter > 0.0) {
+      if (o.sensor.lasers.empty())
+        throw tools::UsageError{"--laser-gain-jitter needs a fitted sensor (per-laser remission gains); " + sensor_name +
+                                " has none"};
+      dr.laser_remission_gain = laser_gain_jitter;
+      o.notes["laser_gain_jitter"] = std::to_string(laser_gain_jitter);
+    }
     if (!kitti.empty()) {
       const auto frames = tools::splitFrames(kitti, classes.split("train"));
       if (frames.empty()) throw fileError(kitti, "no labelled scans in the train split sequences");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pcl_smac/core/error.h"
 #include "pcl_smac/sim/random.h"
 
 namespace pcl_smac::sim {
@@ -28,6 +29,11 @@ SimulatorParams randomizedParams(const SimulatorParams& params, const DomainRand
       s.beam_elevations_deg = s.beamElevationsDeg();
       for (double& e : s.beam_elevations_deg) e += rng.uniform(-dr.laser_jitter_deg, dr.laser_jitter_deg);
     }
+  }
+  if (!(dr.laser_remission_gain >= 0.0 && dr.laser_remission_gain <= 0.9))
+    throw Error("the per-laser remission gain jitter must be in [0, 0.9]");
+  if (dr.laser_remission_gain > 0.0) {
+    for (LaserGeometry& l : s.lasers) l.remission_gain *= 1.0 + rng.uniform(-dr.laser_remission_gain, dr.laser_remission_gain);
   }
   return p;
 }

@@ -1,6 +1,7 @@
 // The scene generator: SceneBuilder calls the parts of a scene in a fixed order, all drawing
 // from one stream and claiming ground in one occupancy map (scene_layout.h), so that what is
 // placed first keeps its ground and the same seed gives the same scene.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -104,8 +105,12 @@ void SceneParams::validate() const {
   check(fence_remission_speckle >= 0.0 && fence_remission_speckle <= 1.0, "fence_remission_speckle must be in [0, 1]");
   check(bark_remission_speckle >= 0.0 && bark_remission_speckle <= 1.0, "bark_remission_speckle must be in [0, 1]");
   check(pole_remission_speckle >= 0.0 && pole_remission_speckle <= 1.0, "pole_remission_speckle must be in [0, 1]");
-  check(sidewalk_remission_speckle <= 1.0, "sidewalk_remission_speckle must be at most 1 (negative: the road's)");
-  check(parking_remission_speckle <= 1.0, "parking_remission_speckle must be at most 1 (negative: the road's)");
+  // One-sided ranges: a negative value means "the road's", but -inf is no number a scene file
+  // can hold (it would be written as "-inf", which YAML does not read back).
+  check(std::isfinite(sidewalk_remission_speckle) && sidewalk_remission_speckle <= 1.0,
+        "sidewalk_remission_speckle must be a finite number at most 1 (negative: the road's)");
+  check(std::isfinite(parking_remission_speckle) && parking_remission_speckle <= 1.0,
+        "parking_remission_speckle must be a finite number at most 1 (negative: the road's)");
   check(vehicle_remission_speckle >= 0.0 && vehicle_remission_speckle <= 1.0, "vehicle_remission_speckle must be in [0, 1]");
   check(cycle_remission_speckle >= 0.0 && cycle_remission_speckle <= 1.0, "cycle_remission_speckle must be in [0, 1]");
   check(person_remission_speckle >= 0.0 && person_remission_speckle <= 1.0, "person_remission_speckle must be in [0, 1]");

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/error.h"
 #include "pcl_smac/core/range/laser_fit.h"
 #include "pcl_smac/core/range/laser_runs.h"
 #include "pcl_smac/sim/domain_randomization.h"
@@ -299,6 +301,39 @@ TEST(FittedSensor, DomainRandomisationIsDeterministicAndBounded) {
   randomizeRemission(cloud, dr, 3, 1.0);
   EXPECT_EQ(cloud[0].intensity, 0.0f);  // gain and gamma keep 0 at 0
   for (const auto& p : cloud) EXPECT_TRUE(p.intensity >= 0.0f && p.intensity <= 1.0f);
+}
+
+TEST(FittedSensor, PerLaserRemissionGainJitterIsOffByDefaultBoundedAndPerLaser) {
+  const SimulatorParams base = paramsWith(fittedSensor());
+  ASSERT_GE(base.sensor.lasers.size(), 2u);
+  const SimulatorParams plain = randomizedParams(base, DomainRandomization{}, 21);
+  for (std::size_t l = 0; l < base.sensor.lasers.size(); ++l)
+    EXPECT_EQ(plain.sensor.lasers[l].remission_gain, base.sensor.lasers[l].remission_gain);
+  DomainRandomization dr;
+  dr.laser_remission_gain = 0.3;
+  const SimulatorParams a = randomizedParams(base, dr, 21), b = randomizedParams(base, dr, 21),
+                        c = randomizedParams(base, dr, 22);
+  // The draws come after the ones that existed before: the other perturbations are unchanged.
+  EXPECT_EQ(a.sensor.mount_height, plain.sensor.mount_height);
+  EXPECT_EQ(a.sensor.lasers.back().elevation_deg, plain.sensor.lasers.back().elevation_deg);
+  std::size_t changed = 0, differ_between_scans = 0;
+  std::set<double> ratios;
+  for (std::size_t l = 0; l < base.sensor.lasers.size(); ++l) {
+    const double g0 = base.sensor.lasers[l].remission_gain, ratio = a.sensor.lasers[l].remission_gain / g0;
+    EXPECT_EQ(a.sensor.lasers[l].remission_gain, b.sensor.lasers[l].remission_gain);
+    EXPECT_GE(ratio, 0.7 - 1e-12);
+    EXPECT_LE(ratio, 1.3 + 1e-12);
+    changed += ratio != 1.0;
+    differ_between_scans += a.sensor.lasers[l].remission_gain != c.sensor.lasers[l].remission_gain;
+    ratios.insert(ratio);
+  }
+  EXPECT_EQ(changed, base.sensor.lasers.size());
+  EXPECT_EQ(differ_between_scans, base.sensor.lasers.size());
+  EXPECT_EQ(ratios.size(), base.sensor.lasers.size());  // one draw per laser, not one per scan
+  for (double bad : {-0.1, 0.95, std::nan("")}) {
+    dr.laser_remission_gain = bad;
+    EXPECT_THROW(randomizedParams(base, dr, 21), Error) << bad;
+  }
 }
 
 }  // namespace pcl_smac::sim

@@ -1,5 +1,6 @@
 // Scene files: the simulator's scene knobs read from and written to YAML, and the errors
 // that name the file and the key.
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -89,6 +90,12 @@ TEST(SceneFile, BadFilesAreRefusedNamingTheFileAndTheKey) {
   expectErrorContaining([&] { SceneParams::load(typo); }, typo, "unknown scene knob 'foliage_remision_speckle'");
   const std::string range = writeText(dir, "range.yaml", "crowdedness: 1.5\n");
   expectErrorContaining([&] { SceneParams::load(range); }, range, "crowdedness must be in [0, 1]");
+  // Knobs with one bound (negative: the road's) still refuse infinity, which no file could
+  // hold: written back it would read "-inf", which YAML does not parse as a number.
+  const std::string inf = writeText(dir, "inf.yaml", "sidewalk_remission_speckle: -.inf\n");
+  expectErrorContaining([&] { SceneParams::load(inf); }, inf, "sidewalk_remission_speckle must be a finite number");
+  const std::string parking_inf = writeText(dir, "parking_inf.yaml", "parking_remission_speckle: -.Inf\n");
+  expectErrorContaining([&] { SceneParams::load(parking_inf); }, parking_inf, "parking_remission_speckle must be a finite");
   const std::string type = writeText(dir, "type.yaml", "extent: far\n");
   expectErrorContaining([&] { SceneParams::load(type); }, type, "key 'extent' has a value of the wrong type");
   const std::string list = writeText(dir, "list.yaml", "- 1\n- 2\n");
@@ -97,6 +104,21 @@ TEST(SceneFile, BadFilesAreRefusedNamingTheFileAndTheKey) {
   expectErrorContaining([&] { SceneParams::load(twice); }, twice, "vegetation");
   const std::string missing = dir.file("missing.yaml");
   expectErrorContaining([&] { SceneParams::load(missing); }, missing, "scene file");
+}
+
+// The inputs that once crashed fuzz_scene_yaml (fuzz/regressions/fuzz_scene_yaml/, all named
+// refused_*): each is refused with exactly pcl_smac::Error naming the file.
+TEST(SceneFile, EveryFuzzerRegressionIsRefusedNamingTheFile) {
+  const std::filesystem::path dir = std::filesystem::path(PCL_SMAC_SOURCE_DIR) / "fuzz/regressions/fuzz_scene_yaml";
+  int refused = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string path = entry.path().string();
+    ASSERT_EQ(entry.path().filename().string().rfind("refused_", 0), 0u) << path;
+    const std::string msg = pcl_smac_test::errorOf([&] { SceneParams::load(path); });  // any other exception fails
+    EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << path << ": '" << msg << "'";
+    ++refused;
+  }
+  EXPECT_GE(refused, 2);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // smac_train's simulator options: --ego-speed-max reaches the simulated training scans (two
 // tiny runs that differ only in it train different weights) and is recorded in the model
-// file; a value out of range is refused before anything is written.
+// file, and so does --laser-gain-jitter; a value out of range is refused before anything is
+// written.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -58,4 +59,33 @@ TEST(SmacTrainOptions, EgoSpeedMaxReachesTheSimulatorAndIsRecorded) {
   EXPECT_NE(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find("--ego-speed-max"), std::string::npos) << c.output;
   EXPECT_FALSE(fs::exists(refused));
+}
+
+TEST(SmacTrainOptions, LaserGainJitterReachesTheSimulatorAndIsRecorded) {
+  if (!fs::exists(kTrain)) GTEST_SKIP() << "smac_train is not built in this tree (" << kTrain << ")";
+  const ScratchDir dir;
+  const std::string plain = dir.file("plain"), jittered = dir.file("jittered");
+  const auto a = runTool("smac_train", tinyRun(plain));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  std::vector<std::string> args = tinyRun(jittered);
+  args.insert(args.end(), {"--laser-gain-jitter", "0.5"});
+  const auto b = runTool("smac_train", args);
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(header(plain + "/final.smac").find("laser_gain_jitter"), std::string::npos);
+  EXPECT_NE(header(jittered + "/final.smac").find("note_laser_gain_jitter 0.5"), std::string::npos);
+  const std::string wa = bytesOf(plain + "/final.smac"), wb = bytesOf(jittered + "/final.smac");
+  EXPECT_NE(wa.substr(wa.find("\nend\n")), wb.substr(wb.find("\nend\n")));
+
+  // Out of range, or a sensor without per-laser gains: refused before anything is written.
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--laser-gain-jitter", "1.5"},
+        std::vector<std::string>{"--laser-gain-jitter", "0.2", "--sensor", "hdl64-spec"}}) {
+    const std::string refused = dir.file("refused");
+    std::vector<std::string> bad = tinyRun(refused);
+    bad.insert(bad.end(), extra.begin(), extra.end());
+    const auto c = runTool("smac_train", bad);
+    EXPECT_NE(c.exit_code, 0) << c.output;
+    EXPECT_NE(c.output.find("--laser-gain-jitter"), std::string::npos) << c.output;
+    EXPECT_FALSE(fs::exists(refused));
+  }
 }

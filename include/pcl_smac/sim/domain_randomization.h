@@ -2,7 +2,8 @@
 /// \file domain_randomization.h
 /// Per-scan perturbations of the sensor and of the remission, so that a network trained
 /// on simulated scans does not lean on one exact sensor: mounting height, pitch and roll,
-/// per-laser elevation jitter, extra ray drop, and a remission gain and gamma.
+/// per-laser elevation jitter, extra ray drop, a remission gain and gamma, and (off by
+/// default) a per-laser remission gain jitter.
 
 #include <cstdint>
 
@@ -21,8 +22,11 @@ struct DomainRandomization {
   double extra_drop = 0.03;        ///< added to the sensor's dropout_rate
   double remission_gain = 0.15;    ///< remission * (1 +- gain)
   double remission_gamma = 0.15;   ///< remission ^ (1 +- gamma)
+  /// Each laser's remission_gain (fitted sensors) * (1 +- value), drawn per laser and scan, so
+  /// that a network reading one laser per row cannot learn a row's brightness. In [0, 0.9].
+  double laser_remission_gain = 0.0;
   /// No perturbation at all.
-  static DomainRandomization none() { return {0, 0, 0, 0, 0, 0, 0}; }
+  static DomainRandomization none() { return {0, 0, 0, 0, 0, 0, 0, 0}; }
 };
 
 /// `params` with the sensor perturbed for scan `seed` (deterministic in the seed).

@@ -1,0 +1,2 @@
+parking_remission_speckle: -.INF
+vegetation: 0.3

@@ -1,0 +1,1 @@
+sidewalk_remission_speckle: -.inf
