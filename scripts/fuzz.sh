@@ -12,7 +12,8 @@
 #   random seed (a campaign: each run explores differently).
 #   --deterministic: the gating run of CI. Each target gets the number of executions that
 #   fuzz/deterministic_runs gives it, seed 1 unless --seed, and a fresh corpus (the seeds and
-#   the regressions only), so two runs of the same code execute the same inputs.
+#   the regressions only). Not reproducible input for input (scratch names, libFuzzer's
+#   own state: docs/hardening.md), but a failure keeps its input in artifacts/.
 #   --seed S: libFuzzer's -seed (0 = random, the default outside --deterministic).
 #   --valgrind: build the targets without sanitizers (build-fuzz-valgrind) and run them under
 #   valgrind's memcheck, which also sees out-of-bounds writes inside uninstrumented
@@ -40,7 +41,7 @@ while [ $# -gt 0 ]; do
     --build-dir) build="$2"; build_set=1; shift 2 ;;
     --no-build) no_build=1; shift ;;
     --valgrind) valgrind=1; shift ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
