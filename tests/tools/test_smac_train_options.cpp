@@ -34,58 +34,48 @@ std::string header(const std::string& model) {
   const std::string bytes = bytesOf(model);
   return bytes.substr(0, bytes.find("\nend\n"));
 }
+
+/// Two tiny runs, without and with `option value`: both train, only the second records the
+/// note `note`, and the weights differ (same seed and steps: only the scans differ).
+void expectOptionReachesTheScansAndIsRecorded(const std::string& option, const std::string& value,
+                                              const std::string& note) {
+  const ScratchDir dir;
+  const std::string plain = dir.file("plain"), with = dir.file("with");
+  const auto a = runTool("smac_train", tinyRun(plain));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  std::vector<std::string> args = tinyRun(with);
+  args.insert(args.end(), {option, value});
+  const auto b = runTool("smac_train", args);
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(header(plain + "/final.smac").find("note_" + note), std::string::npos);
+  EXPECT_NE(header(with + "/final.smac").find("note_" + note + " " + value), std::string::npos);
+  const std::string wa = bytesOf(plain + "/final.smac"), wb = bytesOf(with + "/final.smac");
+  EXPECT_NE(wa.substr(wa.find("\nend\n")), wb.substr(wb.find("\nend\n")));
+}
+
+/// A tiny run with `extra` added is refused naming `option`, before anything is written.
+void expectRefusedNaming(const std::vector<std::string>& extra, const std::string& option) {
+  const ScratchDir dir;
+  const std::string refused = dir.file("refused");
+  std::vector<std::string> bad = tinyRun(refused);
+  bad.insert(bad.end(), extra.begin(), extra.end());
+  const auto c = runTool("smac_train", bad);
+  EXPECT_NE(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find(option), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(refused));
+}
 }  // namespace
 
 TEST(SmacTrainOptions, EgoSpeedMaxReachesTheSimulatorAndIsRecorded) {
   if (!fs::exists(kTrain)) GTEST_SKIP() << "smac_train is not built in this tree (" << kTrain << ")";
-  const ScratchDir dir;
-  const std::string fast = dir.file("fast"), still = dir.file("still");
-  const auto a = runTool("smac_train", tinyRun(fast));
-  ASSERT_EQ(a.exit_code, 0) << a.output;
-  std::vector<std::string> args = tinyRun(still);
-  args.insert(args.end(), {"--ego-speed-max", "0"});
-  const auto b = runTool("smac_train", args);
-  ASSERT_EQ(b.exit_code, 0) << b.output;
-  EXPECT_EQ(header(fast + "/final.smac").find("ego_speed_max"), std::string::npos);
-  EXPECT_NE(header(still + "/final.smac").find("note_ego_speed_max 0"), std::string::npos);
-  // Same seed, same steps: only the scans differ, so the weights do.
-  const std::string wa = bytesOf(fast + "/final.smac"), wb = bytesOf(still + "/final.smac");
-  EXPECT_NE(wa.substr(wa.find("\nend\n")), wb.substr(wb.find("\nend\n")));
-
-  const std::string refused = dir.file("refused");
-  std::vector<std::string> bad = tinyRun(refused);
-  bad.insert(bad.end(), {"--ego-speed-max", "99"});
-  const auto c = runTool("smac_train", bad);
-  EXPECT_NE(c.exit_code, 0) << c.output;
-  EXPECT_NE(c.output.find("--ego-speed-max"), std::string::npos) << c.output;
-  EXPECT_FALSE(fs::exists(refused));
+  expectOptionReachesTheScansAndIsRecorded("--ego-speed-max", "0", "ego_speed_max");
+  expectRefusedNaming({"--ego-speed-max", "99"}, "--ego-speed-max");
 }
 
 TEST(SmacTrainOptions, LaserGainJitterReachesTheSimulatorAndIsRecorded) {
   if (!fs::exists(kTrain)) GTEST_SKIP() << "smac_train is not built in this tree (" << kTrain << ")";
-  const ScratchDir dir;
-  const std::string plain = dir.file("plain"), jittered = dir.file("jittered");
-  const auto a = runTool("smac_train", tinyRun(plain));
-  ASSERT_EQ(a.exit_code, 0) << a.output;
-  std::vector<std::string> args = tinyRun(jittered);
-  args.insert(args.end(), {"--laser-gain-jitter", "0.5"});
-  const auto b = runTool("smac_train", args);
-  ASSERT_EQ(b.exit_code, 0) << b.output;
-  EXPECT_EQ(header(plain + "/final.smac").find("laser_gain_jitter"), std::string::npos);
-  EXPECT_NE(header(jittered + "/final.smac").find("note_laser_gain_jitter 0.5"), std::string::npos);
-  const std::string wa = bytesOf(plain + "/final.smac"), wb = bytesOf(jittered + "/final.smac");
-  EXPECT_NE(wa.substr(wa.find("\nend\n")), wb.substr(wb.find("\nend\n")));
-
-  // Out of range, or a sensor without per-laser gains: refused before anything is written.
-  for (const std::vector<std::string>& extra :
-       {std::vector<std::string>{"--laser-gain-jitter", "1.5"},
-        std::vector<std::string>{"--laser-gain-jitter", "0.2", "--sensor", "hdl64-spec"}}) {
-    const std::string refused = dir.file("refused");
-    std::vector<std::string> bad = tinyRun(refused);
-    bad.insert(bad.end(), extra.begin(), extra.end());
-    const auto c = runTool("smac_train", bad);
-    EXPECT_NE(c.exit_code, 0) << c.output;
-    EXPECT_NE(c.output.find("--laser-gain-jitter"), std::string::npos) << c.output;
-    EXPECT_FALSE(fs::exists(refused));
-  }
+  expectOptionReachesTheScansAndIsRecorded("--laser-gain-jitter", "0.5", "laser_gain_jitter");
+  // Out of range, or a sensor without per-laser gains.
+  expectRefusedNaming({"--laser-gain-jitter", "1.5"}, "--laser-gain-jitter");
+  expectRefusedNaming({"--laser-gain-jitter", "0.2", "--sensor", "hdl64-spec"}, "--laser-gain-jitter");
 }
