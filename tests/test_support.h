@@ -101,6 +101,26 @@ inline std::string errorOf(const std::function<void()>& f) {
   return "";
 }
 
+/// Runs `load` on every file of fuzz/regressions/<target>/: a file named refused_* must be
+/// refused with exactly pcl_smac::Error naming the file, any other must load without one.
+/// Returns how many were refused.
+inline int checkFuzzRegressions(const std::string& target, const std::function<void(const std::string&)>& load) {
+  const std::filesystem::path dir = std::filesystem::path(PCL_SMAC_SOURCE_DIR) / "fuzz/regressions" / target;
+  int refused = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string path = entry.path().string();
+    const bool must_refuse = entry.path().filename().string().rfind("refused_", 0) == 0;
+    const std::string msg = errorOf([&] { load(path); });  // any other exception fails the test
+    if (must_refuse) {
+      EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << path << ": '" << msg << "'";
+      ++refused;
+    } else {
+      EXPECT_EQ(msg, "") << path;
+    }
+  }
+  return refused;
+}
+
 /// `f` throws a pcl_smac::Error whose message starts with "`source`: " and contains `needle`.
 inline void expectErrorContaining(const std::function<void()>& f, const std::string& source, const std::string& needle) {
   try {

@@ -24,24 +24,7 @@ namespace {
 
 using namespace pcl_smac;
 using pcl_smac_test::errorOf;
-
-/// Runs `load` on every file of fuzz/regressions/<target>/ and returns how many were refused.
-int checkRegressions(const std::string& target, const std::function<void(const std::string&)>& load) {
-  const std::filesystem::path dir = std::filesystem::path(PCL_SMAC_SOURCE_DIR) / "fuzz/regressions" / target;
-  int refused = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string path = entry.path().string();
-    const bool must_refuse = entry.path().filename().string().rfind("refused_", 0) == 0;
-    const std::string msg = errorOf([&] { load(path); });  // any other exception fails the test
-    if (must_refuse) {
-      EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << path << ": '" << msg << "'";
-      ++refused;
-    } else {
-      EXPECT_EQ(msg, "") << path;
-    }
-  }
-  return refused;
-}
+using pcl_smac_test::checkFuzzRegressions;
 
 }  // namespace
 
@@ -52,7 +35,7 @@ TEST(ParserRegressions, PanopticParamsRefuseBadKeysWithAnErrorNamingTheFile) {
     scene.push(x, y, x, y, 0.0f, 1 + i % 3);
   }
   const ClassConfig classes = ClassConfig::loadDefault();
-  const int refused = checkRegressions("fuzz_panoptic_params", [&](const std::string& path) {
+  const int refused = checkFuzzRegressions("fuzz_panoptic_params", [&](const std::string& path) {
     const PanopticParams p = PanopticParams::load(path);
     EXPECT_EQ(makeInstanceBackend(p.instance, classes)->cluster(scene).size(), scene.size());
   });
@@ -67,7 +50,7 @@ TEST(ParserRegressions, TheComplexKeyNamesTheFileAndTheLine) {
 }
 
 TEST(ParserRegressions, ClassConfigsRefuseBadKeysWithAnErrorNamingTheFile) {
-  const int refused = checkRegressions("fuzz_class_config", [](const std::string& path) {
+  const int refused = checkFuzzRegressions("fuzz_class_config", [](const std::string& path) {
     const ClassConfig c = ClassConfig::load(path);
     EXPECT_EQ(c.numClasses(), 3);
   });
@@ -75,7 +58,7 @@ TEST(ParserRegressions, ClassConfigsRefuseBadKeysWithAnErrorNamingTheFile) {
 }
 
 TEST(ParserRegressions, SensorFilesRefuseBadKeysWithAnErrorNamingTheFile) {
-  const int refused = checkRegressions("fuzz_sensor_yaml", [](const std::string& path) {
+  const int refused = checkFuzzRegressions("fuzz_sensor_yaml", [](const std::string& path) {
     const SensorParams s = SensorParams::load(path);
     EXPECT_EQ(s.height, 16);
     EXPECT_DOUBLE_EQ(s.min_range, 1.5);

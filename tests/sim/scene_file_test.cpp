@@ -1,6 +1,5 @@
 // Scene files: the simulator's scene knobs read from and written to YAML, and the errors
 // that name the file and the key.
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -106,19 +105,11 @@ TEST(SceneFile, BadFilesAreRefusedNamingTheFileAndTheKey) {
   expectErrorContaining([&] { SceneParams::load(missing); }, missing, "scene file");
 }
 
-// The inputs that once crashed fuzz_scene_yaml (fuzz/regressions/fuzz_scene_yaml/, all named
+// The inputs that once crashed fuzz_scene_yaml (fuzz/regressions/fuzz_scene_yaml/, named
 // refused_*): each is refused with exactly pcl_smac::Error naming the file.
 TEST(SceneFile, EveryFuzzerRegressionIsRefusedNamingTheFile) {
-  const std::filesystem::path dir = std::filesystem::path(PCL_SMAC_SOURCE_DIR) / "fuzz/regressions/fuzz_scene_yaml";
-  int refused = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string path = entry.path().string();
-    ASSERT_EQ(entry.path().filename().string().rfind("refused_", 0), 0u) << path;
-    const std::string msg = pcl_smac_test::errorOf([&] { SceneParams::load(path); });  // any other exception fails
-    EXPECT_EQ(msg.rfind(path + ": ", 0), 0u) << path << ": '" << msg << "'";
-    ++refused;
-  }
-  EXPECT_GE(refused, 2);
+  EXPECT_GE(pcl_smac_test::checkFuzzRegressions("fuzz_scene_yaml", [](const std::string& path) { SceneParams::load(path); }),
+            2);
 }
 
 }  // namespace
