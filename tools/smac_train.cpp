@@ -163,6 +163,14 @@ int main(int argc, char** argv) {
     }
     if (!kitti.empty() && !finetune.empty()) throw tools::UsageError{"--kitti and --finetune exclude each other"};
     o.sensor = SensorParams::fromNameOrFile(sensor_name);
+    if (laser_gain_jitter > 0.0) {  // refused before anything is written
+      if (!randomize) throw tools::UsageError{"--laser-gain-jitter is a domain randomisation; --randomize is off"};
+      if (!kitti.empty())
+        throw tools::UsageError{"--laser-gain-jitter jitters the simulator; --kitti trains on real frames only"};
+      if (o.sensor.lasers.empty())
+        throw tools::UsageError{"--laser-gain-jitter needs a fitted sensor (per-laser remission gains); " + sensor_name +
+                                " has none"};
+    }
     const ClassConfig classes = ClassConfig::loadDefault();
     {
       std::ostringstream cmd;
@@ -185,10 +193,7 @@ int main(int argc, char** argv) {
                           {"scene knobs of this run (smac_train --scene " + scene_path + ")"});
     }
     sim::DomainRandomization dr = randomize ? sim::DomainRandomization{} : sim::DomainRandomization::none();
-    if (randomize && laser_gain_jitter > 0.0) {
-      if (o.sensor.lasers.empty())
-        throw tools::UsageError{"--laser-gain-jitter needs a fitted sensor (per-laser remission gains); " + sensor_name +
-                                " has none"};
+    if (laser_gain_jitter > 0.0) {
       dr.laser_remission_gain = laser_gain_jitter;
       o.notes["laser_gain_jitter"] = std::to_string(laser_gain_jitter);
     }

@@ -1,7 +1,7 @@
 // smac_train's simulator options: --ego-speed-max reaches the simulated training scans (two
 // tiny runs that differ only in it train different weights) and is recorded in the model
-// file, and so does --laser-gain-jitter; a value out of range is refused before anything is
-// written.
+// file, and so does --laser-gain-jitter; a value out of range, or a jitter that would do
+// nothing, is refused before anything is written.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -78,4 +78,11 @@ TEST(SmacTrainOptions, LaserGainJitterReachesTheSimulatorAndIsRecorded) {
   // Out of range, or a sensor without per-laser gains.
   expectRefusedNaming({"--laser-gain-jitter", "1.5"}, "--laser-gain-jitter");
   expectRefusedNaming({"--laser-gain-jitter", "0.2", "--sensor", "hdl64-spec"}, "--laser-gain-jitter");
+  // Also with --scene, whose copy of the scene file used to be written before this check.
+  const std::string scene = std::string(PCL_SMAC_SOURCE_DIR) + "/data/runs/f33/scene.yaml";
+  ASSERT_TRUE(fs::exists(scene)) << scene;
+  expectRefusedNaming({"--laser-gain-jitter", "0.2", "--sensor", "hdl64-spec", "--scene", scene}, "--laser-gain-jitter");
+  // Without randomisation, or on real frames only, it would do nothing: refused, not ignored.
+  expectRefusedNaming({"--laser-gain-jitter", "0.2", "--randomize", "false"}, "--randomize");
+  expectRefusedNaming({"--laser-gain-jitter", "0.2", "--kitti", scene}, "--kitti");
 }
