@@ -33,9 +33,12 @@ void printInfo(const std::string& path, net::LoadedModel& m) {
   std::printf("    simulated as: %zu fitted lasers%s, %zu remission transfers, mount %.3g m, range %.3g-%.3g m\n",
               s.lasers.size(), !s.lasers.empty() && !s.lasers.front().sector_drop.empty() ? " with sector drop" : "",
               s.remission_transfer.size(), s.mount_height, s.min_range, s.max_range);
-  std::printf("    projection: %s\n", !s.laser_rows          ? "by elevation"
-                                      : s.laser_rows_by_rank ? "laser rows by rank (one row per laser, in elevation order)"
-                                                             : "laser rows (each laser in the row of its median elevation)");
+  const char* projection = "by elevation";
+  if (s.row_assignment == pcl_smac::RowAssignment::kLaserMedian)
+    projection = "laser rows (each laser in the row of its median elevation)";
+  if (s.row_assignment == pcl_smac::RowAssignment::kLaserRank)
+    projection = "laser rows by rank (one row per laser, in elevation order)";
+  std::printf("    projection: %s\n", projection);
   std::printf("  input normalisation (range, x, y, z, remission): mean");
   for (float v : i.normalization.mean) std::printf(" %.4g", v);
   std::printf(", std");

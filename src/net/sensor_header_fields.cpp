@@ -67,7 +67,8 @@ void writeSensorFields(std::ostream& out, const SensorParams& s) {
   out << "sensor_height " << s.height << "\nsensor_width " << s.width << "\n";
   out << "sensor_fov_up_deg " << s.fov_up_deg << "\nsensor_fov_down_deg " << s.fov_down_deg << "\n";
   out << "sensor_intensity_scale " << s.intensity_scale << "\n";
-  if (s.laser_rows) out << "sensor_laser_rows " << (s.laser_rows_by_rank ? 2 : 1) << "\n";  // before: by elevation
+  if (s.rowsByLaser())
+    out << "sensor_laser_rows " << (s.row_assignment == RowAssignment::kLaserRank ? 2 : 1) << "\n";  // before: by elevation
   out << "sensor_min_range " << s.min_range << "\nsensor_max_range " << s.max_range << "\n";
   out << "sensor_mount_height " << s.mount_height << "\nsensor_mount_pitch_deg " << s.mount_pitch_deg
       << "\nsensor_mount_roll_deg " << s.mount_roll_deg << "\n";
@@ -125,8 +126,9 @@ SensorParams readSensorFields(const std::map<std::string, std::string>& f, const
     const int rows = parseInt(field(f, "sensor_laser_rows", source), "sensor_laser_rows", source);
     if (rows < 0 || rows > 2)
       throw fileError(source, "sensor_laser_rows must be 0, 1 or 2, not " + std::to_string(rows));
-    s.laser_rows = rows >= 1;
-    s.laser_rows_by_rank = rows == 2;
+    s.row_assignment = rows == 2   ? RowAssignment::kLaserRank
+                       : rows == 1 ? RowAssignment::kLaserMedian
+                                   : RowAssignment::kByElevation;
   }
   if (complete) {
     s.min_range = number(f, "sensor_min_range", source);

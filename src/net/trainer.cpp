@@ -134,7 +134,7 @@ Batch Trainer::makeBatch(int step) {
     const LabeledScan raw = scanAt(index);
     // Laser rows come from the runs of the scan as stored: turning and mirroring keep the
     // point order, not the azimuth where each run starts.
-    const std::vector<LaserRun> runs = opt_.sensor.laser_rows ? splitLaserRuns(raw.cloud) : std::vector<LaserRun>();
+    const std::vector<LaserRun> runs = opt_.sensor.rowsByLaser() ? splitLaserRuns(raw.cloud) : std::vector<LaserRun>();
     const LabeledScan scan = augment(raw, opt_.augment, rng);
     const RangeImage image = projection_.project(scan.cloud, runs);
     TrainingExample ex = makeExample(image, scan, classes_);

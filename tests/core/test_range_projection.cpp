@@ -121,7 +121,7 @@ TEST(RangeProjection, LaserRowsKeepEachLaserInTheRowOfItsMedianElevation) {
   // Four lasers at the rows' centres, each wandering +-7 deg over its sweep: across two rows.
   const Cloud cloud = pcl_smac_test::laserOrderCloud({5.0, -5.0, -15.0, -25.0}, 400, 7.0);
   const RangeImage by_elevation = RangeProjection(s).project(cloud);
-  s.laser_rows = true;
+  s.row_assignment = RowAssignment::kLaserMedian;
   const RangeProjection by_laser(s);
   const RangeImage image = by_laser.project(cloud);
   for (int l = 0; l < 4; ++l) {
@@ -148,14 +148,14 @@ TEST(RangeProjection, LaserRowsKeepEachLaserInTheRowOfItsMedianElevation) {
 
 TEST(RangeProjection, LaserRowsByRankGiveEveryLaserItsOwnRowInElevationOrder) {
   SensorParams s = tinySensor();
-  s.laser_rows = true;
+  s.row_assignment = RowAssignment::kLaserMedian;
   // Lasers 0 and 2 share row 0 by their medians (+5, +2 deg) and row 1 (0..-10 deg) has none;
   // the run order is not the elevation order.
   const Cloud cloud = pcl_smac_test::laserOrderCloud({5.0, -25.0, 2.0, -15.0}, 400, 0.5);
   const RangeImage by_median = RangeProjection(s).project(cloud);
   EXPECT_EQ(rowsOf(by_median, 0, 400), std::set<int>{0});
   EXPECT_EQ(rowsOf(by_median, 800, 1200), std::set<int>{0});
-  s.laser_rows_by_rank = true;
+  s.row_assignment = RowAssignment::kLaserRank;
   const RangeImage by_rank = RangeProjection(s).project(cloud);
   const int expected_row[4] = {0, 3, 1, 2};
   for (int l = 0; l < 4; ++l)

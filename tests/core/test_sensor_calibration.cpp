@@ -162,19 +162,17 @@ TEST(SensorCalibration, DropRunLengthIsWrittenOnlyWhenSetAndReadsBack) {
   EXPECT_EQ(text.find("drop_run_length"), std::string::npos);  // files of sensors without runs stay as they were
   EXPECT_EQ(text.find("remission_parity"), std::string::npos);
   EXPECT_EQ(text.find("laser_rows"), std::string::npos);
-  EXPECT_FALSE(SensorParams::load(dir.file("plain.yaml")).laser_rows);
+  EXPECT_EQ(SensorParams::load(dir.file("plain.yaml")).row_assignment, RowAssignment::kByElevation);
   s.drop_run_length = 8.5;
   s.remission_parity = 0.1;
-  s.laser_rows = true;
+  s.row_assignment = RowAssignment::kLaserMedian;
   writeSensorFile(dir.file("runs.yaml"), s);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 8.5);
   EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).remission_parity, 0.1);
-  EXPECT_TRUE(SensorParams::load(dir.file("runs.yaml")).laser_rows);
-  EXPECT_FALSE(SensorParams::load(dir.file("runs.yaml")).laser_rows_by_rank);
-  s.laser_rows_by_rank = true;
+  EXPECT_EQ(SensorParams::load(dir.file("runs.yaml")).row_assignment, RowAssignment::kLaserMedian);
+  s.row_assignment = RowAssignment::kLaserRank;
   writeSensorFile(dir.file("rank.yaml"), s);
-  EXPECT_TRUE(SensorParams::load(dir.file("rank.yaml")).laser_rows);
-  EXPECT_TRUE(SensorParams::load(dir.file("rank.yaml")).laser_rows_by_rank);
+  EXPECT_EQ(SensorParams::load(dir.file("rank.yaml")).row_assignment, RowAssignment::kLaserRank);
 }
 
 TEST(SensorCalibration, LaserRemissionGainsReadBackAndAreWrittenOnlyWhenSet) {

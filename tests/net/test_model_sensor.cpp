@@ -34,7 +34,7 @@ SensorParams fittedSensor() {
   s.drop_run_length = 8.7;
   s.remission_parity = 0.097;
   s.intensity_scale = 0.5;
-  s.laser_rows = true;
+  s.row_assignment = RowAssignment::kLaserMedian;
   for (int i = 0; i < s.height; ++i) {
     LaserGeometry l;
     l.elevation_deg = 2.5 - 0.41 * i + 1e-13 * i;
@@ -69,8 +69,7 @@ void expectSameSensor(const SensorParams& a, const SensorParams& b) {
   EXPECT_EQ(a.drop_run_length, b.drop_run_length);
   EXPECT_EQ(a.remission_parity, b.remission_parity);
   EXPECT_EQ(a.intensity_scale, b.intensity_scale);
-  EXPECT_EQ(a.laser_rows, b.laser_rows);
-  EXPECT_EQ(a.laser_rows_by_rank, b.laser_rows_by_rank);
+  EXPECT_EQ(a.row_assignment, b.row_assignment);
   EXPECT_EQ(a.beam_elevations_deg, b.beam_elevations_deg);
   ASSERT_EQ(a.lasers.size(), b.lasers.size());
   for (std::size_t i = 0; i < a.lasers.size(); ++i) {
@@ -130,7 +129,7 @@ TEST(ModelSensor, AFittedSensorReadsBackExactly) {
   saveModel(path, net, info);
   expectSameSensor(sensor, readModel(path).info.sensor);
   SensorParams by_rank = sensor;
-  by_rank.laser_rows_by_rank = true;
+  by_rank.row_assignment = RowAssignment::kLaserRank;
   saveModel(path, net, infoWith(by_rank));
   expectSameSensor(by_rank, readModel(path).info.sensor);
 }

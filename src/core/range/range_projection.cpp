@@ -61,7 +61,7 @@ void RangeProjection::assignLaserRows(const Cloud& cloud, const std::vector<Lase
   // The row of each laser: its median's, or (by rank) its place in descending median order,
   // ties to the earlier run.
   std::vector<int> laser_row(runs.size(), -1);
-  if (sensor_.laser_rows_by_rank) {
+  if (sensor_.row_assignment == RowAssignment::kLaserRank) {
     std::vector<std::size_t> order;
     for (std::size_t l = 0; l < runs.size(); ++l)
       if (!std::isnan(median[l])) order.push_back(l);
@@ -99,7 +99,7 @@ bool RangeProjection::pixelOf(float x, float y, float z, int& row, int& col, boo
 }
 
 RangeImage RangeProjection::project(const Cloud& cloud, int threads) const {
-  return project(cloud, sensor_.laser_rows ? splitLaserRuns(cloud) : std::vector<LaserRun>(), threads);
+  return project(cloud, sensor_.rowsByLaser() ? splitLaserRuns(cloud) : std::vector<LaserRun>(), threads);
 }
 
 RangeImage RangeProjection::project(const Cloud& cloud, const std::vector<LaserRun>& runs, int threads) const {
@@ -138,7 +138,7 @@ RangeImage RangeProjection::project(const Cloud& cloud, const std::vector<LaserR
   }
   img.skipped_points += skipped;
   img.out_of_fov_points += out_of_fov;
-  if (sensor_.laser_rows) assignLaserRows(cloud, runs, img);
+  if (sensor_.rowsByLaser()) assignLaserRows(cloud, runs, img);
   std::vector<std::int32_t> valid;
   valid.reserve(N - skipped);
   for (std::size_t i = 0; i < N; ++i)

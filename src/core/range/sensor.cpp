@@ -115,9 +115,15 @@ SensorParams SensorParams::load(const std::string& path) {
     get("remission_parity", s.remission_parity);
     get("intensity_scale", s.intensity_scale);
     if (root["laser_rows"] && root["laser_rows"].IsScalar() && root["laser_rows"].as<std::string>() == "rank") {
-      s.laser_rows = s.laser_rows_by_rank = true;  // laser_rows: rank
+      s.row_assignment = RowAssignment::kLaserRank;  // laser_rows: rank
     } else {
-      get("laser_rows", s.laser_rows);
+      bool laser_rows = s.rowsByLaser();  // a base preset's mode stands unless the key is given
+      get("laser_rows", laser_rows);
+      if (!laser_rows) {
+        s.row_assignment = RowAssignment::kByElevation;
+      } else if (!s.rowsByLaser()) {
+        s.row_assignment = RowAssignment::kLaserMedian;
+      }
     }
     readSensorCalibration(root, s);
   } catch (const YAML::Exception& e) {

@@ -176,7 +176,7 @@ void writeSensorFile(const std::string& path, const SensorParams& s, const std::
     << "\ndropout_rate: " << s.dropout_rate << "\nintensity_scale: " << s.intensity_scale << "\n";
   if (s.drop_run_length != 1.0) o << "drop_run_length: " << s.drop_run_length << "\n";
   if (s.remission_parity != 0.0) o << "remission_parity: " << s.remission_parity << "\n";
-  if (s.laser_rows) o << "laser_rows: " << (s.laser_rows_by_rank ? "rank" : "true") << "\n";
+  if (s.rowsByLaser()) o << "laser_rows: " << (s.row_assignment == RowAssignment::kLaserRank ? "rank" : "true") << "\n";
   if (!s.beam_elevations_deg.empty()) {
     o << "beam_elevations_deg: [";
     for (std::size_t i = 0; i < s.beam_elevations_deg.size(); ++i) o << (i ? ", " : "") << s.beam_elevations_deg[i];

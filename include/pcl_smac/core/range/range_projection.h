@@ -87,20 +87,20 @@ class RangeProjection {
   /// multiplied by the sensor's intensity_scale. The per-point angles are computed on
   /// `threads` threads (0 = every core); the image is the same for any count.
   RangeImage project(const Cloud& cloud, int threads = 1) const;
-  /// The same with the cloud's laser runs given (sensor().laser_rows), for a cloud turned or
+  /// The same with the cloud's laser runs given (for rows by laser), for a cloud turned or
   /// mirrored after its runs were found (training augmentation keeps the point order but not
   /// the azimuth at which each run starts). Runs of another count than the sensor's height
   /// leave the rows by elevation.
   RangeImage project(const Cloud& cloud, const std::vector<LaserRun>& runs, int threads = 1) const;
   /// The pixel (row, col) a point falls into by its own elevation, or false when the point is
-  /// skipped (sensor().laser_rows is applied by project, which sees the whole cloud).
+  /// skipped (rows by laser are applied by project, which sees the whole cloud).
   bool pixelOf(float x, float y, float z, int& row, int& col, bool* out_of_fov = nullptr) const;
 
  private:
   /// The unclamped row of an elevation (radians).
   int rowOf(float pitch) const;
-  /// With sensor().laser_rows: moves each laser's projected points to its median's row (or,
-  /// with laser_rows_by_rank, to the laser's rank by median elevation).
+  /// With rows by laser: moves each laser's projected points to its median's row (kLaserMedian)
+  /// or to the laser's rank by median elevation (kLaserRank).
   void assignLaserRows(const Cloud& cloud, const std::vector<LaserRun>& runs, RangeImage& img) const;
   SensorParams sensor_;
   ChannelNormalization norm_;

@@ -10,6 +10,23 @@
 
 namespace pcl_smac {
 
+/// How a range projection gives image rows to a cloud's points.
+enum class RowAssignment {
+  /// Each point to the row of its own elevation, as the reference tools project.
+  kByElevation,
+  /// When a cloud splits into exactly `height` laser runs (points in laser order, as KITTI's
+  /// .bin files and the simulator store them; splitLaserRuns), every point of a laser to the
+  /// row of that laser's median elevation in the scan. A real laser's elevation wanders over
+  /// several rows within a sweep (deskewing, tilt); so each laser keeps one row. Other clouds
+  /// are projected by elevation.
+  kLaserMedian,
+  /// As kLaserMedian, but a laser's row is its rank among the scan's lasers by median
+  /// elevation (the highest laser row 0), one laser per row ("scan unfolding"). No row is then
+  /// shared by two lasers or left empty, whatever small offsets move a laser's median across a
+  /// row boundary. Lasers without a projected point take no row.
+  kLaserRank,
+};
+
 /// One laser of a spinning LiDAR as fitted from real scans (smac_fit_sensor). Seen from the
 /// sensor frame's origin, a return at range r and azimuth yaw has the elevation
 /// elevation_deg + sin_deg sin(yaw) + cos_deg cos(yaw) + (180 / pi) origin_z / r: the laser
@@ -93,18 +110,10 @@ struct SensorParams {
   /// transfer. A real HDL-64E's consecutive returns alternate so (smac_fit_sensor); 0: none.
   double remission_parity = 0.0;
   double intensity_scale = 1.0;   ///< Multiplies stored intensity to get remission in [0,1].
-  /// Projection: when a cloud splits into exactly `height` laser runs (points in laser order,
-  /// as KITTI's .bin files and the simulator store them; splitLaserRuns), every point of a
-  /// laser goes to the row of that laser's median elevation in the scan instead of the row of
-  /// its own elevation; columns are unchanged. A real laser's elevation wanders over several
-  /// rows within a sweep (deskewing, tilt); so each laser keeps one row. Other clouds are
-  /// projected by elevation.
-  bool laser_rows = false;
-  /// With laser_rows: a laser's row is its rank among the scan's lasers by median elevation
-  /// (the highest laser row 0), one laser per row ("scan unfolding"), instead of the row of its
-  /// median. No row is then shared by two lasers or left empty, whatever small offsets move a
-  /// laser's median across a row boundary. Lasers without a projected point take no row.
-  bool laser_rows_by_rank = false;
+  /// Projection: how points are given image rows (columns are by azimuth in every mode).
+  RowAssignment row_assignment = RowAssignment::kByElevation;
+  /// Whether the projection gives rows by laser (kLaserMedian or kLaserRank).
+  bool rowsByLaser() const { return row_assignment != RowAssignment::kByElevation; }
   /// Fitted lasers, top to bottom (simulator). When set they replace beam_elevations_deg.
   std::vector<LaserGeometry> lasers;
   /// Remission transfer by raw semantic id (simulator); classes without one keep the raw model.
