@@ -39,7 +39,7 @@ pcl_smac_library(pcl_smac_core core
     core/cluster/instance_backends.cpp core/cluster/hdbscan.cpp core/cluster/mean_shift.cpp
     core/pipeline/panoptic_pipeline.cpp core/pipeline/panoptic_params.cpp core/pipeline/semantic_backend.cpp
     core/pipeline/oracle_backend.cpp core/pipeline/voting.cpp core/pipeline/threads.cpp
-    core/pipeline/memory_budget.cpp
+    core/pipeline/memory_budget.cpp core/pipeline/class_prior_shift.cpp
     core/eval/panoptic_evaluator.cpp core/eval/panoptic_report.cpp core/eval/panoptic_render.cpp
     core/eval/panoptic_figure.cpp core/eval/range_figure.cpp core/eval/image_output.cpp core/eval/plot.cpp
     core/io/formats.cpp core/io/pcd_header_check.cpp core/io/atomic_file.cpp core/io/read_file.cpp
@@ -90,7 +90,7 @@ if(PCL_SMAC_WITH_NET)
 
   pcl_smac_library(pcl_smac_train train
     SOURCES
-      net/batchnorm_adaptation.cpp net/distributed.cpp net/listen_address.cpp net/losses.cpp
+      net/batchnorm_adaptation.cpp net/class_prior_adaptation.cpp net/distributed.cpp net/listen_address.cpp net/losses.cpp
       net/trainer.cpp net/trainer_distributed.cpp net/training_data.cpp net/training_plot.cpp
       net/training_step.cpp
     PUBLIC_LIBS pcl_smac_net)
