@@ -629,6 +629,41 @@ std::optional<Invocation> smacPseudoLabel(Case c, const Inputs& in, const std::s
   return std::nullopt;
 }
 
+std::optional<Invocation> smacAdaptPrior(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
+  const std::string model = in.model();
+  if (model.empty()) {
+    why = "needs a model file, made with smac_train, which is not built";
+    return std::nullopt;
+  }
+  const std::string written = out + "/prior.smac";
+  const std::string good = in.file("ds_good");
+  const auto run = [&](const std::string& m, const std::string& source, const std::string& target, const std::string& o) {
+    return std::vector<std::string>{m, "--source", source, "--scans", target, "--out", o, "--threads", "1"};
+  };
+  switch (c) {
+    case Case::MissingFile:
+      return Invocation{run(in.file("no_such.smac"), good, good, written), "", {{"no_such.smac"}, {"cannot open"}}};
+    case Case::EmptyFile:
+      return Invocation{run(in.file("empty.smac"), good, good, written), "", {{"empty.smac"}, {"empty model file"}}};
+    case Case::TruncatedFile:
+      return Invocation{run(in.file("truncated.smac"), good, good, written), "", {{"truncated.smac"}, {"truncated"}}};
+    case Case::WrongLengthLabels:
+      return Invocation{run(model, in.file("ds_short"), good, written), "", {{"000000.label"}}};
+    case Case::NanInfCoordinates:
+      return Invocation{run(model, good, in.file("ds_naninf"), written), "", {{"000000.bin"}}, true, {{"wrote"}}};
+    case Case::TenMillionPoints:
+      return Invocation{run(model, good, in.bigDataset(), written), "", {{"000000.bin"}, {"limit"}}};
+    case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
+    case Case::OutputEqualsInput: return Invocation{run(model, good, good, model), "", {{"overwrite"}}};
+    case Case::FullDisk:
+      return Invocation{run(model, good, good, written), "ulimit -f 1; ", {{"prior.smac"}, {"disk full", "too large"}}};
+    default: break;
+  }
+  why = "unknown case";
+  return std::nullopt;
+}
+
 std::optional<Invocation> benchNetwork(Case c, const Inputs& in, const std::string&, std::string& why) {
   // Its one user file is the model (--model=PATH), read when the cpu pipeline benchmark starts.
   const auto with = [&](const std::string& model) {
@@ -741,6 +776,7 @@ const std::vector<ToolSpec>& tools() {
       {"smac_model_info", "", smacModelInfo},
       {"smac_average_models", "", smacAverageModels},
       {"smac_pseudo_label", "", smacPseudoLabel},
+      {"smac_adapt_prior", "", smacAdaptPrior},
       {"smac_infer", "", smacInfer},
       {"smac_segment", "", smacSegment},
       {"smac_drop_in", "../examples", smacDropIn},
