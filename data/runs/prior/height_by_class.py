@@ -1,3 +1,4 @@
+# building / vegetation / trunk shares by height above the sensor at 12-30 m: the 7 real frames against the 20 simulated source scans (data/runs/prior/adapt_*.txt)
 import array, math, glob, os, sys
 def load(root_v, root_l, files):
     out={}
