@@ -629,6 +629,40 @@ std::optional<Invocation> smacPseudoLabel(Case c, const Inputs& in, const std::s
   return std::nullopt;
 }
 
+std::optional<Invocation> smacAdaptBn(Case c, const Inputs& in, const std::string& out, std::string& why) {
+  if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
+  if (c == Case::WrongLengthLabels) {
+    why = "reads no labels (the scans are unlabelled)";
+    return std::nullopt;
+  }
+  const std::string model = in.model();
+  if (model.empty()) {
+    why = "needs a model file, made with smac_train, which is not built";
+    return std::nullopt;
+  }
+  const std::string written = out + "/adapted.smac";
+  const std::string good = in.file("ds_good");
+  const auto run = [&](const std::string& m, const std::string& scans, const std::string& o) {
+    return std::vector<std::string>{m, "--scans", scans, "--out", o, "--threads", "1"};
+  };
+  switch (c) {
+    case Case::MissingFile: return Invocation{run(in.file("no_such.smac"), good, written), "", {{"no_such.smac"}, {"cannot open"}}};
+    case Case::EmptyFile: return Invocation{run(in.file("empty.smac"), good, written), "", {{"empty.smac"}, {"empty model file"}}};
+    case Case::TruncatedFile:
+      return Invocation{run(in.file("truncated.smac"), good, written), "", {{"truncated.smac"}, {"truncated"}}};
+    case Case::NanInfCoordinates:
+      return Invocation{run(model, in.file("ds_naninf"), written), "", {{"000000.bin"}}, true, {{"re-estimated on 1 scans"}}};
+    case Case::TenMillionPoints: return Invocation{run(model, in.bigDataset(), written), "", {{"000000.bin"}, {"limit"}}};
+    case Case::UnwritableOutputDir: return std::nullopt;  // filled in by the test from FullDisk
+    case Case::OutputEqualsInput: return Invocation{run(model, good, model), "", {{"overwrite"}}};
+    case Case::FullDisk:
+      return Invocation{run(model, good, written), "ulimit -f 1; ", {{"adapted.smac"}, {"disk full", "too large"}}};
+    default: break;
+  }
+  why = "unknown case";
+  return std::nullopt;
+}
+
 std::optional<Invocation> smacAdaptPrior(Case c, const Inputs& in, const std::string& out, std::string& why) {
   if (c == Case::UnknownOption) return Invocation{{"--no-such-option"}, "", {{"no-such-option"}, {"usage"}}};
   const std::string model = in.model();
@@ -776,6 +810,7 @@ const std::vector<ToolSpec>& tools() {
       {"smac_model_info", "", smacModelInfo},
       {"smac_average_models", "", smacAverageModels},
       {"smac_pseudo_label", "", smacPseudoLabel},
+      {"smac_adapt_bn", "", smacAdaptBn},
       {"smac_adapt_prior", "", smacAdaptPrior},
       {"smac_infer", "", smacInfer},
       {"smac_segment", "", smacSegment},
