@@ -1,0 +1,13 @@
+foliage_remission_speckle: 0.230
+grass_remission_speckle: 0.247
+facade_remission_speckle: 0.108
+fence_remission_speckle: 0.329
+pole_remission_speckle: 0.198
+vehicle_remission_speckle: 0.156
+stuff_remission_speckle: 0.086
+sidewalk_remission_speckle: 0.118
+parking_remission_speckle: 0.153
+bark_remission_speckle: 0.234
+facade_bump_height: 0.0
+foliage_depth_scatter: 0.06
+grass_height_scatter: 0.005
