@@ -232,11 +232,13 @@ std::string shapeReport(const sim::ClassShapeStatistics& real, const sim::ClassS
   o << "\nShape per train class (labelled scans): height above the nominal ground (" << opt.height_bin
     << " m bins), |n_z| of the local plane of each pixel's 3 x 3 neighbours on the same surface (" << opt.verticality_bin
     << " bins; 1 horizontal, 0 vertical) and the neighbours' RMS distance from it (roughness, " << opt.roughness_bin
-    << " m bins), and the horizontal distance from the sensor (" << opt.distance_bin
-    << " m bins): total-variation distance and quantiles, real / simulated:\n\n"
+    << " m bins), the horizontal distance from the sensor (" << opt.distance_bin
+    << " m bins), and the second difference of range along a laser within " << opt.along_laser_max_range
+    << " m (|r(i-1) - 2 r(i) + r(i+1)| of consecutive points, " << opt.along_laser_bin
+    << " m bins; 1.65 x the range noise on a plane): total-variation distance and quantiles, real / simulated:\n\n"
     << "| class | height TV | height median (m) | height q90 (m) | n_z TV | n_z median | roughness TV | roughness median (m) "
-       "| distance TV | distance q10 (m) | distance median (m) |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| distance TV | distance q10 (m) | distance median (m) | along-laser TV | along-laser median (m) |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto pair = [](const char* f, const std::optional<double>& a, const std::optional<double>& b) {
     return optionalFmt(f, a) + " / " + optionalFmt(f, b);
   };
@@ -255,7 +257,9 @@ std::string shapeReport(const sim::ClassShapeStatistics& real, const sim::ClassS
       << pair("%.3f", sim::histogramQuantile(a.roughness, 0.5), sim::histogramQuantile(b.roughness, 0.5)) << " | "
       << optionalFmt("%.3f", sim::totalVariation(a.distance, b.distance)) << " | "
       << pair("%.1f", sim::histogramQuantile(a.distance, 0.1), sim::histogramQuantile(b.distance, 0.1)) << " | "
-      << pair("%.1f", sim::histogramQuantile(a.distance, 0.5), sim::histogramQuantile(b.distance, 0.5)) << " |\n";
+      << pair("%.1f", sim::histogramQuantile(a.distance, 0.5), sim::histogramQuantile(b.distance, 0.5)) << " | "
+      << optionalFmt("%.3f", sim::totalVariation(a.along_laser, b.along_laser)) << " | "
+      << pair("%.3f", sim::histogramQuantile(a.along_laser, 0.5), sim::histogramQuantile(b.along_laser, 0.5)) << " |\n";
   }
   return o.str();
 }

@@ -15,7 +15,8 @@ ClassShapeStatistics::ClassShapeStatistics(const SensorParams& projection, Shape
   if (!(options_.height_bin > 0.0) || options_.height_bins < 1 || !(options_.verticality_bin > 0.0) ||
       !(options_.roughness_bin > 0.0) || options_.roughness_bins < 1 || !(options_.range_tolerance > 0.0) ||
       options_.min_neighbours < 3 || options_.min_neighbours > 9 || !(options_.distance_bin > 0.0) ||
-      options_.distance_bins < 1)
+      options_.distance_bins < 1 || !(options_.along_laser_bin > 0.0) || options_.along_laser_bins < 1 ||
+      !(options_.along_laser_max_range > 0.0) || !(options_.along_laser_max_step_deg > 0.0))
     throw Error("shape statistics: bad options (bins must be positive, 3 to 9 neighbours)");
 }
 
@@ -27,7 +28,8 @@ ClassShapeStatistics::Shape& ClassShapeStatistics::shapeOf(int train) {
              .emplace(train, Shape{Histogram(options_.height_bin, options_.height_bins),
                                    Histogram(options_.verticality_bin, vertical_bins),
                                    Histogram(options_.roughness_bin, options_.roughness_bins),
-                                   Histogram(options_.distance_bin, options_.distance_bins)})
+                                   Histogram(options_.distance_bin, options_.distance_bins),
+                                   Histogram(options_.along_laser_bin, options_.along_laser_bins)})
              .first;
   }
   return it->second;
@@ -46,6 +48,27 @@ void ClassShapeStatistics::add(const Cloud& cloud, const std::vector<std::uint32
     Shape& shape = shapeOf(train);
     shape.height.add(cloud[i].z + ground - options_.height_min);
     shape.distance.add(std::hypot(static_cast<double>(cloud[i].x), static_cast<double>(cloud[i].y)));
+  }
+  // Along a laser: consecutive points of one class, close in azimuth.
+  const double max_step = options_.along_laser_max_step_deg * M_PI / 180.0;
+  const auto neighbours = [max_step](const pcl::PointXYZI& a, const pcl::PointXYZI& b) {
+    double d = std::abs(std::atan2(a.y, a.x) - std::atan2(b.y, b.x));
+    d = std::min(d, 2.0 * M_PI - d);
+    return d > 1e-7 && d <= max_step;
+  };
+  const auto rangeOf = [](const pcl::PointXYZI& p) {
+    return std::sqrt(static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y + static_cast<double>(p.z) * p.z);
+  };
+  for (std::size_t i = 1; i + 1 < cloud.size(); ++i) {
+    const std::uint32_t semantic = semanticOf(labels[i]);
+    if (semanticOf(labels[i - 1]) != semantic || semanticOf(labels[i + 1]) != semantic) continue;
+    const int train = config.toTrain(semantic);
+    if (train < 0) continue;
+    const auto &a = cloud[i - 1], &b = cloud[i], &c = cloud[i + 1];
+    const double ra = rangeOf(a), rb = rangeOf(b), rc = rangeOf(c);
+    if (!std::isfinite(ra + rb + rc) || rb >= options_.along_laser_max_range || !neighbours(a, b) || !neighbours(b, c))
+      continue;
+    shapeOf(train).along_laser.add(std::abs(ra - 2.0 * rb + rc));
   }
   Eigen::Vector3d pts[9];
   for (int r = 0; r < image.height; ++r)

@@ -1,5 +1,6 @@
 // ClassShapeStatistics on clouds whose shapes are known: a flat road and a vertical wall.
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -64,9 +65,41 @@ TEST(ClassShapeStatistics, RoadIsFlatAndLowAndAFacadeIsVertical) {
   again.add(cloud, labels, config);
   EXPECT_DOUBLE_EQ(*totalVariation(road.verticality, again.classes().at(config.toTrain(40)).verticality), 0.0);
   EXPECT_GT(*totalVariation(road.verticality, wall.verticality), 0.9);
+  // Along a row (a laser) both stay at one range: second differences 0, in the first bin.
+  EXPECT_NEAR(*histogramQuantile(wall.along_laser, 0.9), stats.options().along_laser_bin / 2, 1e-12);
+  EXPECT_NEAR(*histogramQuantile(road.along_laser, 0.9), stats.options().along_laser_bin / 2, 1e-12);
   labels.pop_back();
   EXPECT_THROW(stats.add(cloud, labels, config), Error);
   EXPECT_FALSE(histogramQuantile(Histogram(0.1, 10), 0.5));
+}
+
+TEST(ClassShapeStatistics, AlongLaserSecondDifferencesMeasureRangeNoise) {
+  // The facade of the test above with Gaussian range noise of std 1 cm: the median second
+  // difference along a laser is 1.65 x 1 cm; points beyond the range limit do not count.
+  const SensorParams s = SensorParams::hdl64();
+  const ClassConfig config = ClassConfig::loadDefault();
+  Cloud cloud;
+  std::vector<std::uint32_t> labels;
+  roadAndFacade(s, cloud, labels);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (auto& p : cloud.points) {
+    const double r = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), k = (r + noise(rng)) / r;
+    p.x = static_cast<float>(p.x * k), p.y = static_cast<float>(p.y * k), p.z = static_cast<float>(p.z * k);
+  }
+  ClassShapeStatistics stats(s);
+  stats.add(cloud, labels, config);
+  const auto& wall = stats.classes().at(config.toTrain(50)).along_laser;
+  ASSERT_GT(wall.total(), 10000u);
+  EXPECT_NEAR(*histogramQuantile(wall, 0.5), 0.0165, 0.002);
+  ShapeStatisticsOptions near;
+  near.along_laser_max_range = 10.0;  // the facade is 12 m away
+  ClassShapeStatistics close(s, near);
+  close.add(cloud, labels, config);
+  EXPECT_EQ(close.classes().at(config.toTrain(50)).along_laser.total(), 0u);
+  EXPECT_GT(close.classes().at(config.toTrain(40)).along_laser.total(), 0u);
+  near.along_laser_bin = 0.0;
+  EXPECT_THROW(ClassShapeStatistics(s, near), Error);
 }
 
 }  // namespace

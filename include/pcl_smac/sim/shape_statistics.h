@@ -34,6 +34,10 @@ struct ShapeStatisticsOptions {
   int distance_bins = 20;        ///< distance bins (the last one open-ended): 0 .. 50 m
   double range_tolerance = 0.1;  ///< a neighbour is on the pixel's surface within this relative range
   int min_neighbours = 5;        ///< valid pixels of the 3 x 3 window (the centre included) for a plane fit
+  double along_laser_bin = 0.002;       ///< metres per bin of the second difference along a laser
+  int along_laser_bins = 100;           ///< its bins (the last one open-ended): 0 .. 0.2 m
+  double along_laser_max_range = 20.0;  ///< only points nearer than this (metres) count
+  double along_laser_max_step_deg = 0.5;  ///< consecutive points farther apart in azimuth are not neighbours
 };
 
 /// Height, surface orientation and roughness per train class of labelled scans.
@@ -43,12 +47,18 @@ struct ShapeStatisticsOptions {
 ///  - verticality: |n_z| of the least-squares plane through the pixel's 3 x 3 neighbours on the
 ///    same surface (1 for a road, 0 for a facade);
 ///  - roughness: the root mean square distance of those neighbours from the plane (the square
-///    root of the smallest eigenvalue of their covariance), metres.
+///    root of the smallest eigenvalue of their covariance), metres;
+///  - along_laser: |r(i-1) - 2 r(i) + r(i+1)| of three consecutive points of the cloud of one
+///    class, each within `along_laser_max_step_deg` of the next in azimuth (neighbours along one
+///    laser in a scan stored in laser order, as KITTI's and the simulator's are), nearer than
+///    `along_laser_max_range`: the range texture the network sees along a row at the scan's own
+///    resolution, before projection. For i.i.d. range noise of standard deviation s on a plane
+///    seen head-on its median is 1.65 s.
 /// A pixel counts for the class of the point that won it.
 class ClassShapeStatistics {
  public:
   struct Shape {
-    Histogram height, verticality, roughness, distance;
+    Histogram height, verticality, roughness, distance, along_laser;
   };
 
   /// Throws pcl_smac::Error for bad options.
