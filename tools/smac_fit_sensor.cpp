@@ -6,7 +6,7 @@
 // remission transfer that maps the simulator's remission distribution onto the real one, and
 // with --remission-by-range the remission's fall-off with range. Always the lasers' relative
 // remission gains; with --parity the alternation of consecutive firings, with --drop-runs the
-// lost returns drawn in runs of the measured length.
+// lost returns drawn in runs of the measured length, with --range-noise the range noise.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> scan_roots, labelled_roots;
     std::string out, base_name, name, scene_path;
     int sim_scans = 20, max_scans = 0;
-    bool by_range = false, drop_runs = false, parity = false;
+    bool by_range = false, drop_runs = false, parity = false, range_noise = false;
     po::options_description opts("Usage: smac_fit_sensor --scans ROOT [--scans ROOT ...] [--labelled ROOT ...] --out FILE.yaml");
     opts.add_options()("help,h", "show this help")
         ("scans", po::value(&scan_roots)->multitoken(),
@@ -154,6 +154,8 @@ int main(int argc, char** argv) {
          "instead of ray by ray; the rates stay the same")
         ("parity", po::bool_switch(&parity),
          "also fit the alternation of remission between consecutive firings of a laser (remission_parity)")
+        ("range-noise", po::bool_switch(&range_noise),
+         "also write the range noise measured along the real lasers (range_noise_std; otherwise the --base's)")
         ("out", po::value(&out), "sensor YAML to write");
     tools::addSceneOption(opts, scene_path);
     const std::optional<po::variables_map> vm = tools::parseOptions(argc, argv, opts);
@@ -209,6 +211,10 @@ int main(int argc, char** argv) {
     // And how consecutive firings of a laser alternate in remission.
     const double fitted_parity = std::round(fitRemissionParity(clouds, fit.lasers) * 1000.0) / 1000.0;
     sensor.remission_parity = parity ? fitted_parity : 0.0;
+    // The range noise along the lasers (an upper bound: the near returns' own curvature adds to it).
+    const double fitted_noise = std::round(fitRangeNoise(clouds) * 10000.0) / 10000.0;
+    const double base_noise = sensor.range_noise_std;
+    if (range_noise && fitted_noise > 0.0) sensor.range_noise_std = fitted_noise;
     // How the real returns go missing: the mean length of the runs of lost returns between two
     // returns of one surface, along each laser (with --drop-runs the simulator draws its drop in
     // such runs; docs/simulator.md, "Measured: lost returns in runs").
@@ -329,6 +335,11 @@ int main(int argc, char** argv) {
     }
     std::printf("\nremission of consecutive firings alternates by a factor e^+-%.3f%s\n", fitted_parity,
                 parity ? " (remission_parity)" : "");
+    if (range_noise)
+      std::printf("range noise along the real lasers (within 10 m): %.4f m (range_noise_std)\n", fitted_noise);
+    else
+      std::printf("range noise along the real lasers (within 10 m): %.4f m (range_noise_std stays the base's %.4f)\n",
+                  fitted_noise, base_noise);
     std::printf("lost returns along the real lasers: %zu runs in %zu firings, %.1f returns per run%s\n", real_runs.runs,
                 real_runs.firings, real_runs.meanLength(), drop_runs ? " (drop_run_length)" : "");
     std::printf("wrote %s (%d real scans, remission transfer for %zu classes, remission by range in %zu rows)\n", out.c_str(),

@@ -235,6 +235,31 @@ TEST(SensorCalibration, FitRecoversTheAlternationOfConsecutiveFirings) {
   EXPECT_EQ(fitRemissionParity({Cloud()}, lasers), 0.0);
 }
 
+TEST(SensorCalibration, FitRecoversTheRangeNoiseAlongTheLasers) {
+  // Four lasers sweeping a round wall 8 m away (one range per laser), ranges with Gaussian
+  // noise of std s: the fit reads s back; a wall beyond the range limit gives no triple.
+  const auto sweep = [](double radius, double s, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, s);
+    Cloud cloud;
+    for (int l = 0; l < 4; ++l)
+      for (int k = 0; k < 2000; ++k) {
+        const double yaw = std::remainder((k + 0.5) * 2.0 * M_PI / 2000, 2.0 * M_PI), el = (-5.0 * l) * M_PI / 180.0;
+        const double r = radius / std::cos(el) + noise(rng);
+        cloud.push_back(pcl::PointXYZI(static_cast<float>(r * std::cos(el) * std::cos(yaw)),
+                                       static_cast<float>(r * std::cos(el) * std::sin(yaw)),
+                                       static_cast<float>(r * std::sin(el)), 0.1f));
+      }
+    return cloud;
+  };
+  EXPECT_NEAR(fitRangeNoise({sweep(8.0, 0.01, 1)}), 0.01, 0.0008);
+  EXPECT_NEAR(fitRangeNoise({sweep(8.0, 0.02, 2), sweep(8.0, 0.02, 3)}), 0.02, 0.0015);
+  EXPECT_LT(fitRangeNoise({sweep(8.0, 0.0, 4)}), 1e-4);
+  EXPECT_EQ(fitRangeNoise({sweep(12.0, 0.01, 5)}), 0.0);  // beyond the 10 m limit
+  EXPECT_NEAR(fitRangeNoise({sweep(12.0, 0.01, 5)}, 15.0), 0.01, 0.0008);
+  EXPECT_EQ(fitRangeNoise({Cloud()}), 0.0);
+}
+
 TEST(SensorCalibration, FitRecoversTheLasersOfASyntheticSweep) {
   // Four lasers, each a full sweep from azimuth 0 in KITTI's order, seen from the frame
   // origin: elevation a + b sin + c cos + (180 / pi) z / r at ranges that vary with azimuth.

@@ -51,9 +51,18 @@ TEST(SmacFitSensor, RecoversTheSensorOfSimulatedScans) {
   double agree = 0.0;
   for (std::size_t l = 0; l < 64; ++l) agree += (s.lasers[l].remission_gain > 1.0) == (truth.lasers[l].remission_gain > 1.0);
   EXPECT_GT(agree, 52.0);
+  // Without --range-noise the file keeps the base's range noise, which the shipped sensor shares.
+  EXPECT_EQ(s.range_noise_std, SensorParams::preset("hdl64-spec").range_noise_std);
+  EXPECT_NE(fit.output.find("range_noise_std stays the base's"), std::string::npos) << fit.output;
   const auto runs = runTool("smac_fit_sensor", {"--scans", dir.file("sim"), "--sim-scans", "1", "--drop-runs", "--parity",
-                                                "--out", dir.file("runs.yaml")});
+                                                "--range-noise", "--out", dir.file("runs.yaml")});
   ASSERT_EQ(runs.exit_code, 0) << runs.output;
+  // The scans were simulated with the shipped sensor's range noise: the fit reads it back, a
+  // little above (the near surfaces' own curvature adds to it).
+  const double noise = SensorParams::load(dir.file("runs.yaml")).range_noise_std;
+  EXPECT_GT(noise, truth.range_noise_std * 0.95);
+  EXPECT_LT(noise, truth.range_noise_std * 1.4);
+  EXPECT_NE(runs.output.find("m (range_noise_std)"), std::string::npos) << runs.output;
   EXPECT_GT(SensorParams::load(dir.file("runs.yaml")).drop_run_length, 1.0);
   EXPECT_NE(runs.output.find("(remission_parity)"), std::string::npos) << runs.output;
   EXPECT_NE(runs.output.find("returns per run (drop_run_length)"), std::string::npos) << runs.output;

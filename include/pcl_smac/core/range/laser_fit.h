@@ -3,6 +3,7 @@
 /// Fitting a spinning LiDAR's lasers from real scans stored in laser order, and the
 /// quantile tables used to match a simulated remission distribution to a real one.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,14 @@ std::vector<double> fitLaserRemissionGains(const std::vector<Cloud>& scans, int 
 /// (0 where it is negative). Scans that do not split into as many runs as `lasers` are left out;
 /// 0 when no window is found.
 double fitRemissionParity(const std::vector<Cloud>& scans, const std::vector<LaserGeometry>& lasers);
+
+/// Range noise (standard deviation, metres) from scans stored in laser order, no labels
+/// needed: the median of |r0 - 2 r1 + r2| over every three consecutive returns nearer than
+/// `max_range`, each within `max_step` radians of the next in azimuth (neighbours along one
+/// laser), divided by 1.6521 (the median of |N(0, 6 s^2)| is 1.6521 s). Near returns lie mostly
+/// on the ground and on facades, locally planar, so the estimate is the noise plus what little
+/// curvature they have: an upper bound. 0 when no triple is found.
+double fitRangeNoise(const std::vector<Cloud>& scans, double max_range = 10.0, double max_step = 0.5 * M_PI / 180.0);
 
 /// The remission transfer (`count` quantiles) that maps the simulated raw remission values
 /// `simulated` onto the distribution of `real`, when the simulator multiplies the transferred
