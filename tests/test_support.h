@@ -2,7 +2,9 @@
 // Helpers shared by the test folders: scratch directories, paths to data, small clouds.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -13,6 +15,12 @@
 #include "pcl_smac/core/io/formats.h"
 
 namespace pcl_smac_test {
+
+/// The whole content of a file ("" when it cannot be read).
+inline std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 /// A fresh directory under the system temp dir, removed when the object dies.
 class ScratchDir {

@@ -3,7 +3,8 @@
 # here, with the libraries it needs; the network and simulator tools exist in builds that
 # have those libraries (PCL_SMAC_WITH_NET, PCL_SMAC_WITH_SIM).
 add_library(pcl_smac_tool_common STATIC common/progress_bar.cpp common/tool_main.cpp
-            common/scan_limit_options.cpp common/parse_options.cpp common/group_options.cpp)
+            common/scan_limit_options.cpp common/parse_options.cpp common/group_options.cpp
+            common/project_scans.cpp)
 target_include_directories(pcl_smac_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_smac_tool_common PUBLIC pcl_smac_core Boost::program_options)
 pcl_smac_set_warnings(pcl_smac_tool_common)

@@ -7,11 +7,9 @@
 #include <boost/program_options.hpp>
 
 #include "common/parse_options.h"
-#include "common/progress_bar.h"
+#include "common/project_scans.h"
 #include "common/tool_main.h"
-#include "pcl_smac/core/io/dataset.h"
 #include "pcl_smac/core/error.h"
-#include "pcl_smac/core/io/formats.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/range/range_projection.h"
 #include "pcl_smac/net/batchnorm_adaptation.h"
@@ -40,26 +38,12 @@ int main(int argc, char** argv) {
     torch::set_num_threads(threads);
     net::LoadedModel loaded = net::readModel(model, ClassConfig::loadDefault().numClasses());
     const RangeProjection projection(loaded.info.sensor);
-    std::vector<RangeImage> images;
-    std::string names;
-    for (const auto& root : roots) {
-      const auto files = listScanFiles(root);
-      tools::ProgressBar bar("projecting " + root, files.size(), "scan");
-      for (const ScanFile& f : files) {
-        tools::refuseOverwrite(f.scan, out);
-        Cloud cloud;
-        readCloud(f.scan, cloud);
-        images.push_back(projection.project(cloud));
-        bar.advance();
-      }
-      bar.finish();
-      names += (names.empty() ? "" : ", ") + root;
-    }
-    net::adaptBatchNorm(loaded.net, images, loaded.info);
-    loaded.info.notes["adabn"] = std::to_string(images.size()) + " scans of " + names;
+    const tools::ProjectedScans scans = tools::projectScans(roots, projection, out);
+    net::adaptBatchNorm(loaded.net, scans.images, loaded.info);
+    loaded.info.notes["adabn"] = std::to_string(scans.images.size()) + " scans of " + scans.names;
     loaded.info.notes["adabn_from"] = model;
     net::saveModel(out, loaded.net, loaded.info);
-    std::printf("wrote %s: BatchNorm statistics of %s re-estimated on %zu scans\n", out.c_str(), model.c_str(), images.size());
+    std::printf("wrote %s: BatchNorm statistics of %s re-estimated on %zu scans\n", out.c_str(), model.c_str(), scans.images.size());
     return 0;
   });
 }

@@ -9,7 +9,7 @@
 #include <boost/program_options.hpp>
 
 #include "common/parse_options.h"
-#include "common/progress_bar.h"
+#include "common/project_scans.h"
 #include "common/tool_main.h"
 #include "pcl_smac/core/class_config.h"
 #include "pcl_smac/core/error.h"
@@ -24,37 +24,6 @@ namespace po = boost::program_options;
 using namespace pcl_smac;
 
 namespace {
-
-struct ProjectedScans {
-  std::vector<RangeImage> images;
-  std::vector<int> train_ids;  ///< per occupied pixel, when labels were read
-  std::string names;
-};
-
-ProjectedScans project(const std::vector<std::string>& roots, const RangeProjection& projection,
-                       const std::string& out, const ClassConfig* classes) {
-  ProjectedScans s;
-  for (const auto& root : roots) {
-    const auto files = listScanFiles(root);
-    tools::ProgressBar bar("projecting " + root, files.size(), "scan");
-    for (const ScanFile& f : files) {
-      tools::refuseOverwrite(f.scan, out);
-      Cloud cloud;
-      readCloud(f.scan, cloud);
-      s.images.push_back(projection.project(cloud));
-      if (classes) {
-        if (f.labels.empty()) throw fileError(f.scan, "has no .label file; --temperature fit needs labelled source scans");
-        const auto labels = readLabels(f.labels, static_cast<long long>(cloud.size()));
-        const auto ids = net::occupiedPixelTrainIds(s.images.back(), labels, *classes);
-        s.train_ids.insert(s.train_ids.end(), ids.begin(), ids.end());
-      }
-      bar.advance();
-    }
-    bar.finish();
-    s.names += (s.names.empty() ? "" : ", ") + root + " (" + std::to_string(files.size()) + ")";
-  }
-  return s;
-}
 
 std::string joined(const std::vector<float>& v) {
   std::string s;
@@ -107,12 +76,20 @@ int main(int argc, char** argv) {
     net::LoadedModel loaded = net::readModel(model, classes.numClasses());
     const RangeProjection projection(loaded.info.sensor);
 
-    const ProjectedScans source = project(source_roots, projection, out, fit ? &classes : nullptr);
-    const ProjectedScans target = project(target_roots, projection, out, nullptr);
+    // The source scans' labels, per occupied pixel, for the temperature fit.
+    std::vector<int> source_ids;
+    const auto read_labels = [&](const ScanFile& f, const Cloud& cloud, const RangeImage& image) {
+      if (f.labels.empty()) throw fileError(f.scan, "has no .label file; --temperature fit needs labelled source scans");
+      const auto ids = net::occupiedPixelTrainIds(image, readLabels(f.labels, static_cast<long long>(cloud.size())), classes);
+      source_ids.insert(source_ids.end(), ids.begin(), ids.end());
+    };
+    const tools::ProjectedScans source =
+        tools::projectScans(source_roots, projection, out, fit ? read_labels : tools::ProjectedScansCallback());
+    const tools::ProjectedScans target = tools::projectScans(target_roots, projection, out);
     std::printf("running the network on %zu source and %zu target scans\n", source.images.size(), target.images.size());
     const ClassLogits source_logits = net::occupiedPixelLogits(loaded.net, source.images, loaded.info);
     const ClassLogits target_logits = net::occupiedPixelLogits(loaded.net, target.images, loaded.info);
-    if (fit) temperature = fitTemperature(source_logits, source.train_ids);
+    if (fit) temperature = fitTemperature(source_logits, source_ids);
     const std::vector<double> source_priors = meanPosterior(source_logits, temperature);
     const PriorShiftEstimate estimate = estimateTargetPriors(target_logits, source_priors, temperature, max_iterations);
     if (!estimate.converged && max_iterations > 1)

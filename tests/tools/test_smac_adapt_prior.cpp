@@ -23,11 +23,6 @@ const std::string kModel = std::string(PCL_SMAC_SOURCE_DIR) + "/data/models/defa
 const std::string kScan = std::string(PCL_SMAC_SOURCE_DIR) + "/data/samples/sim_hdl64.bin";
 const std::string kLabels = std::string(PCL_SMAC_SOURCE_DIR) + "/data/samples/sim_hdl64.label";
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // The offsets smac_model_info prints for a model (the prior_shift_offsets note).
 std::vector<double> offsetsOf(const std::string& model) {
   const auto info = runTool("smac_model_info", {model});
@@ -55,7 +50,7 @@ TEST(SmacAdaptPrior, NoShiftOnTheSourceItselfAndOffsetsWithoutTheGround) {
   const ScratchDir dir;
   const std::string source = dir.file("source");
   labelledDataset(source);
-  const std::string model_bytes = bytesOf(kModel);
+  const std::string model_bytes = pcl_smac_test::fileBytes(kModel);
 
   const std::string same = dir.file("same.smac");
   auto r = runTool("smac_adapt_prior", {kModel, "--source", source, "--scans", source, "--out", same, "--threads", "1"});
@@ -64,7 +59,7 @@ TEST(SmacAdaptPrior, NoShiftOnTheSourceItselfAndOffsetsWithoutTheGround) {
   const std::vector<double> none = offsetsOf(same);
   ASSERT_EQ(none.size(), 20u);
   for (double v : none) EXPECT_NEAR(v, 0.0, 1e-3);
-  EXPECT_EQ(bytesOf(kModel), model_bytes);
+  EXPECT_EQ(pcl_smac_test::fileBytes(kModel), model_bytes);
 
   // The target: the scan's points above the ground only (z > -1 m), so the ground classes
   // lose their share and the rest gain.
@@ -115,5 +110,5 @@ TEST(SmacAdaptPrior, RefusesBadOptionsUnlabelledSourcesAndOverwritingItsInput) {
   fs::copy_file(kModel, copy);
   r = runTool("smac_adapt_prior", {copy, "--source", source, "--scans", plain, "--out", copy});
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_EQ(bytesOf(copy), bytesOf(kModel));
+  EXPECT_EQ(pcl_smac_test::fileBytes(copy), pcl_smac_test::fileBytes(kModel));
 }

@@ -20,10 +20,6 @@ namespace {
 const std::string kModel = std::string(PCL_SMAC_SOURCE_DIR) + "/data/models/default.smac";
 const std::string kScan = std::string(PCL_SMAC_SOURCE_DIR) + "/data/samples/sim_hdl64.bin";
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 }  // namespace
 
 TEST(SmacPseudoLabel, KeepsThePredictionsAboveTheConfidenceFloor) {
@@ -42,8 +38,8 @@ TEST(SmacPseudoLabel, KeepsThePredictionsAboveTheConfidenceFloor) {
   const auto r0 = runTool("smac_pseudo_label", {kModel, "--scans", dataset, "--out", all, "--min-confidence", "0"});
   ASSERT_EQ(r0.exit_code, 0) << r0.output;
   EXPECT_EQ(pcl_smac::readLabels(all + "/labels/000000.label"), predicted);
-  EXPECT_EQ(bytesOf(all + "/velodyne/000000.bin"), bytesOf(kScan));
-  EXPECT_NE(bytesOf(all + "/sources.txt").find("sequences/00/velodyne/000000.bin"), std::string::npos);
+  EXPECT_EQ(pcl_smac_test::fileBytes(all + "/velodyne/000000.bin"), pcl_smac_test::fileBytes(kScan));
+  EXPECT_NE(pcl_smac_test::fileBytes(all + "/sources.txt").find("sequences/00/velodyne/000000.bin"), std::string::npos);
 
   const std::string confident = dir.file("confident");
   const auto r1 = runTool("smac_pseudo_label", {kModel, "--scans", dataset, "--out", confident, "--min-confidence", "0.9"});

@@ -25,13 +25,8 @@ std::vector<std::string> tinyRun(const std::string& out) {
           "--threads", "1", "--seed", "5", "--warmup", "1", "--validate-every", "0", "--val-scans", "0"};
 }
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 std::string header(const std::string& model) {
-  const std::string bytes = bytesOf(model);
+  const std::string bytes = pcl_smac_test::fileBytes(model);
   return bytes.substr(0, bytes.find("\nend\n"));
 }
 
@@ -49,7 +44,7 @@ void expectOptionReachesTheScansAndIsRecorded(const std::string& option, const s
   ASSERT_EQ(b.exit_code, 0) << b.output;
   EXPECT_EQ(header(plain + "/final.smac").find("note_" + note), std::string::npos);
   EXPECT_NE(header(with + "/final.smac").find("note_" + note + " " + value), std::string::npos);
-  const std::string wa = bytesOf(plain + "/final.smac"), wb = bytesOf(with + "/final.smac");
+  const std::string wa = pcl_smac_test::fileBytes(plain + "/final.smac"), wb = pcl_smac_test::fileBytes(with + "/final.smac");
   EXPECT_NE(wa.substr(wa.find("\nend\n")), wb.substr(wb.find("\nend\n")));
 }
 

@@ -41,11 +41,6 @@ std::vector<std::string> tinyRun(const std::string& out) {
           "8",      "--val-scans",  "1", "--log-every", "3"};
 }
 
-std::string bytesOf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 /// log.csv without its last column (wall time, the one thing allowed to differ).
 std::string logWithoutTime(const std::string& path) {
   std::ifstream in(path);
@@ -149,7 +144,7 @@ TEST(SmacTrainKillResume, SigkillAtARandomMomentThenResumeGivesTheUninterruptedB
   EXPECT_NE(r2.output.find("resumed at step"), std::string::npos) << r2.output;
 
   for (const char* name : {"checkpoint.ckpt", "final.smac", "best.smac"}) {
-    const std::string a = bytesOf(ref + "/" + name), b = bytesOf(run + "/" + name);
+    const std::string a = pcl_smac_test::fileBytes(ref + "/" + name), b = pcl_smac_test::fileBytes(run + "/" + name);
     EXPECT_FALSE(a.empty()) << name;
     EXPECT_TRUE(a == b) << name << " differs after SIGKILL " << kill_after_ms << " ms after the first checkpoint ("
                         << a.size() << " vs " << b.size() << " bytes)";
@@ -166,15 +161,15 @@ TEST(SmacTrainKillResume, ResumingAFinishedRunKeepsItsBytes) {
   args[3] = "4";  // --steps 4
   const auto r = pcl_smac_test::runTool(kTrain, args);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string ckpt = bytesOf(run + "/checkpoint.ckpt"), model = bytesOf(run + "/final.smac");
+  const std::string ckpt = pcl_smac_test::fileBytes(run + "/checkpoint.ckpt"), model = pcl_smac_test::fileBytes(run + "/final.smac");
   args.push_back("--resume");
   const auto r2 = pcl_smac_test::runTool(kTrain, args);
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
   EXPECT_NE(r2.output.find("resumed at step 4"), std::string::npos) << r2.output;
-  EXPECT_TRUE(ckpt == bytesOf(run + "/checkpoint.ckpt"));
-  EXPECT_TRUE(model == bytesOf(run + "/final.smac"));
+  EXPECT_TRUE(ckpt == pcl_smac_test::fileBytes(run + "/checkpoint.ckpt"));
+  EXPECT_TRUE(model == pcl_smac_test::fileBytes(run + "/final.smac"));
   // Each invocation is on record with the step it started from.
-  const std::string history = bytesOf(run + "/invocations.txt");
+  const std::string history = pcl_smac_test::fileBytes(run + "/invocations.txt");
   EXPECT_EQ(history.find("from step 0: " + kTrain + " --out " + run + " --steps 4 "), 0u) << history;
   const auto second = history.find("\nfrom step 4: " + kTrain);
   ASSERT_NE(second, std::string::npos) << history;
