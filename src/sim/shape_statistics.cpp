@@ -7,6 +7,7 @@
 
 #include "pcl_smac/core/error.h"
 #include "pcl_smac/core/class_config.h"
+#include "pcl_smac/core/range/laser_runs.h"
 
 namespace pcl_smac::sim {
 
@@ -51,24 +52,13 @@ void ClassShapeStatistics::add(const Cloud& cloud, const std::vector<std::uint32
   }
   // Along a laser: consecutive points of one class, close in azimuth.
   const double max_step = options_.along_laser_max_step_deg * M_PI / 180.0;
-  const auto neighbours = [max_step](const pcl::PointXYZI& a, const pcl::PointXYZI& b) {
-    double d = std::abs(std::atan2(a.y, a.x) - std::atan2(b.y, b.x));
-    d = std::min(d, 2.0 * M_PI - d);
-    return d > 1e-7 && d <= max_step;
-  };
-  const auto rangeOf = [](const pcl::PointXYZI& p) {
-    return std::sqrt(static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y + static_cast<double>(p.z) * p.z);
-  };
   for (std::size_t i = 1; i + 1 < cloud.size(); ++i) {
     const std::uint32_t semantic = semanticOf(labels[i]);
     if (semanticOf(labels[i - 1]) != semantic || semanticOf(labels[i + 1]) != semantic) continue;
     const int train = config.toTrain(semantic);
     if (train < 0) continue;
-    const auto &a = cloud[i - 1], &b = cloud[i], &c = cloud[i + 1];
-    const double ra = rangeOf(a), rb = rangeOf(b), rc = rangeOf(c);
-    if (!std::isfinite(ra + rb + rc) || rb >= options_.along_laser_max_range || !neighbours(a, b) || !neighbours(b, c))
-      continue;
-    shapeOf(train).along_laser.add(std::abs(ra - 2.0 * rb + rc));
+    if (const auto d = secondDifferenceAlongLaser(cloud, i, max_step, options_.along_laser_max_range))
+      shapeOf(train).along_laser.add(*d);
   }
   Eigen::Vector3d pts[9];
   for (int r = 0; r < image.height; ++r)

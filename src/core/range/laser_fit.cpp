@@ -90,20 +90,9 @@ RemissionTransfer fitRemissionTransfer(const std::vector<double>& simulated, con
 
 double fitRangeNoise(const std::vector<Cloud>& scans, double max_range, double max_step) {
   std::vector<double> d2;
-  for (const Cloud& cloud : scans) {
-    const auto neighbours = [max_step](const pcl::PointXYZI& a, const pcl::PointXYZI& b) {
-      double d = std::abs(std::atan2(a.y, a.x) - std::atan2(b.y, b.x));
-      d = std::min(d, 2.0 * M_PI - d);
-      return d > 1e-7 && d <= max_step;
-    };
-    for (std::size_t i = 1; i + 1 < cloud.size(); ++i) {
-      const double r0 = cloud[i - 1].getVector3fMap().cast<double>().norm(), r1 = cloud[i].getVector3fMap().cast<double>().norm(),
-                   r2 = cloud[i + 1].getVector3fMap().cast<double>().norm();
-      if (!std::isfinite(r0 + r1 + r2) || r1 >= max_range || r1 <= 0.0) continue;
-      if (!neighbours(cloud[i - 1], cloud[i]) || !neighbours(cloud[i], cloud[i + 1])) continue;
-      d2.push_back(std::abs(r0 - 2.0 * r1 + r2));
-    }
-  }
+  for (const Cloud& cloud : scans)
+    for (std::size_t i = 1; i + 1 < cloud.size(); ++i)
+      if (const auto d = secondDifferenceAlongLaser(cloud, i, max_step, max_range)) d2.push_back(*d);
   if (d2.empty()) return 0.0;
   std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(d2.size() / 2), d2.end());
   return d2[d2.size() / 2] / 1.6521;

@@ -63,4 +63,22 @@ LostReturnRuns lostReturnRuns(const Cloud& cloud, double firings_per_revolution,
   return out;
 }
 
+std::optional<double> secondDifferenceAlongLaser(const Cloud& cloud, std::size_t i, double max_step,
+                                                 double max_range) {
+  if (i == 0 || i + 1 >= cloud.size()) return std::nullopt;
+  const auto neighbours = [max_step](const pcl::PointXYZI& a, const pcl::PointXYZI& b) {
+    double d = std::abs(std::atan2(a.y, a.x) - std::atan2(b.y, b.x));
+    d = std::min(d, 2.0 * M_PI - d);
+    return d > 1e-7 && d <= max_step;
+  };
+  const auto& a = cloud[i - 1];
+  const auto& b = cloud[i];
+  const auto& c = cloud[i + 1];
+  const double ra = a.getVector3fMap().cast<double>().norm(), rb = b.getVector3fMap().cast<double>().norm(),
+               rc = c.getVector3fMap().cast<double>().norm();
+  if (!std::isfinite(ra + rb + rc) || !(rb > 0.0) || rb >= max_range) return std::nullopt;
+  if (!neighbours(a, b) || !neighbours(b, c)) return std::nullopt;
+  return std::abs(ra - 2.0 * rb + rc);
+}
+
 }  // namespace pcl_smac

@@ -6,6 +6,8 @@
 /// +-pi and jumps to the next laser where the azimuth crosses 0 upwards.
 
 #include <cstddef>
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "pcl_smac/core/cloud.h"
@@ -43,5 +45,12 @@ struct LostReturnRuns {
 /// `firings_per_revolution` times per laser and turn.
 LostReturnRuns lostReturnRuns(const Cloud& cloud, double firings_per_revolution, double range_tolerance = 0.05,
                               double max_range = 20.0);
+
+/// |r(i-1) - 2 r(i) + r(i+1)|, the second difference of range at point i of a cloud stored in
+/// laser order, when points i-1, i and i+1 are neighbours along one laser (each within
+/// `max_step` radians of the next in azimuth, none at the same azimuth), finite, and point i
+/// lies at a range in (0, max_range); nothing otherwise (also for the first and last point).
+std::optional<double> secondDifferenceAlongLaser(const Cloud& cloud, std::size_t i, double max_step,
+                                                 double max_range = std::numeric_limits<double>::infinity());
 
 }  // namespace pcl_smac
